@@ -1,0 +1,19 @@
+"""`python -m dimrig figures ...`: the command line."""
+
+import sys
+
+from . import figures
+
+COMMANDS = {"figures": figures.main}
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv or argv[0] not in COMMANDS:
+        print(f"usage: python -m dimrig {{{','.join(COMMANDS)}}} [options]", file=sys.stderr)
+        return 2
+    return COMMANDS[argv[0]](argv[1:])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

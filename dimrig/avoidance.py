@@ -1,0 +1,47 @@
+"""Obstacle avoidance by null-space projection (Section IV.C, Algorithm 2, Eqs. 11-13)."""
+
+import numpy as np
+
+from . import _checks
+from .jacobian import _point_jacobian
+from .solve import _apply_pseudo_inverse
+
+
+def avoid_obstacle(qdot_g, gripper_pose, p_gripper, p_obstacle, beta, *, dofs=None):
+    """Eq. 13: gripper g's twist, blended with a repulsion from its nearest obstacle.
+
+    With J_p the point Jacobian of p_gripper (the gripper's point nearest to the obstacle)
+    and xdot = (p_gripper - p_obstacle) / d the unit push away (Algorithm 2), Eq. 11 is
+    J_p+ xdot + (I - J_p+ J_p) qdot_g: the repulsion, plus what is left of the task's
+    motion once every part that would move p_gripper is projected out. Eq. 13 blends it
+    with the task's own qdot_g by gamma = exp(-beta d) (Eq. 12): 0 far away, 1 in contact.
+
+    `dofs` names the twist components the gripper can move; the projection is done in
+    that subspace and the others stay zero. At d = 0 the direction away is undefined: the
+    repulsion is then zero and only the null-space part is kept (the gripper stops moving
+    its touching point, and moves no deeper).
+
+    >>> avoid_obstacle([-1.0, 0, 0, 0, 0, 0], np.eye(4), [0, 0, 0], [-0.1, 0, 0], beta=0.0)
+    array([1., 0., 0., 0., 0., 0.])
+    """
+    qdot_g = _checks.finite_array(qdot_g, "qdot_g", (6,))
+    T = _checks.pose(gripper_pose)
+    p_gripper = _checks.finite_array(p_gripper, "p_gripper", (3,))
+    p_obstacle = _checks.finite_array(p_obstacle, "p_obstacle", (3,))
+    beta = _checks.nonnegative(beta, "beta")
+    dofs = _checks.dofs(dofs)
+    blended = np.zeros(6)
+    blended[dofs] = _avoid_obstacle(qdot_g[dofs], T, p_gripper, p_obstacle, beta, dofs)
+    return blended
+
+
+def _avoid_obstacle(qdot_g, T, p_gripper, p_obstacle, beta, dofs):
+    """Eqs. 11-13 on the `dofs` components of one gripper's twist."""
+    away = p_gripper - p_obstacle
+    distance = np.linalg.norm(away)
+    push = away / distance if distance > 0 else np.zeros(3)
+    J_p = _point_jacobian(T, p_gripper)[:, dofs]
+    # Eq. 11 rearranged: J+ x + (I - J+ J) q = q + J+ (x - J q), one solve instead of two.
+    avoiding = qdot_g + _apply_pseudo_inverse(J_p, push - J_p @ qdot_g)
+    gamma = np.exp(-beta * distance)
+    return gamma * avoiding + (1.0 - gamma) * qdot_g

@@ -1,0 +1,150 @@
+"""The controller: one pass of the body of Algorithm 3 (lines 7-18)."""
+
+import numpy as np
+
+from . import _checks
+from .avoidance import _avoid_obstacle
+from .jacobian import _jacobian, _rigidity, closest_grasped
+from .solve import _apply_pseudo_inverse, _clamp_step
+from .stretching import StretchLimits
+
+
+class Controller:
+    """Algorithm 3's body: the gripper twists that move the points along `desired`.
+
+    D is the (P, P) matrix of natural-state geodesic distances, `grasped` one index array
+    per gripper. k is the rigidity rate (Eq. 4, per metre), lam the stretching tolerance
+    (Algorithm 1, metres), beta the avoidance rate (Eq. 12, per metre), alpha the largest
+    step (Algorithm 3, line 16). `rotation`, `rotation_scale` and `lever` are passed to the
+    Jacobian (Eqs. 5-8). `dofs` names the twist components the grippers can move (a planar
+    world's (0, 1, 5)): Eq. 9 is solved over those columns of J alone and the other
+    components of the command are zero.
+
+    >>> from dimrig import geodesic_distances
+    >>> rest = np.c_[np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]
+    >>> controller = Controller(geodesic_distances(rest), [[0]], k=1.0, lam=0.01,
+    ...                         beta=10.0, alpha=0.01, rotation=False)
+    >>> pose = np.eye(4)
+    >>> qdot = controller.step(rest, pose[None], desired=np.tile([0, 1.0, 0], (5, 1)))
+    >>> np.round(qdot, 6)[0].tolist()         # the whole rope asked to go +y: so does the gripper
+    [0.0, 0.01, 0.0, 0.0, 0.0, 0.0]
+    """
+
+    def __init__(
+        self,
+        D,
+        grasped,
+        *,
+        k,
+        lam,
+        beta,
+        alpha,
+        rotation=True,
+        rotation_scale=1.0,
+        lever="grasp",
+        dofs=None,
+    ):
+        self.D = _checks.distance_matrix(D)
+        self.k = _checks.nonnegative(k, "k")
+        self.stretch_limits = StretchLimits(self.D, lam)
+        self.lam = self.stretch_limits.lam
+        self.beta = _checks.nonnegative(beta, "beta")
+        self.alpha = _checks.positive(alpha, "alpha")
+        self.rotation = bool(rotation)
+        self.rotation_scale = _checks.nonnegative(rotation_scale, "rotation_scale")
+        self.lever = _checks.lever(lever)
+        self.dofs = _checks.dofs(dofs)
+        # Without rotation the rotation columns of J are zero: leave them out of the solve
+        # (and of the avoidance) instead of asking the damped fallback to find that out.
+        self.moving = self.dofs if self.rotation else self.dofs[self.dofs < 3]
+        if len(self.moving) == 0:
+            raise ValueError(f"dofs {self.dofs.tolist()} with rotation=False leave nothing to move")
+        self.grasped = grasped
+
+    @property
+    def grasped(self):
+        """One index array per gripper; setting it (a re-grasp) recomputes the rigidity."""
+        return self._grasped
+
+    @grasped.setter
+    def grasped(self, grasped):
+        self._grasped = _checks.grasp_sets(grasped, len(self.D))
+        # w and c(i, g) depend only on D, k and the grasp: computed once, used every step.
+        self.weights = _rigidity(self.D, self._grasped, self.k)
+        self.lever_points = (
+            closest_grasped(self.D, self._grasped) if self.lever == "grasp" else None
+        )
+
+    @property
+    def n_grippers(self):
+        return len(self._grasped)
+
+    def jacobian(self, points, gripper_poses):
+        """J~(q) of Eqs. 5-8 for this controller's D, grasp, k and options: (3P, 6G)."""
+        points, gripper_poses = self._check_state(points, gripper_poses)
+        return self._jacobian(points, gripper_poses)
+
+    def step(self, points, gripper_poses, desired, closest=None):
+        """One pass of Algorithm 3, lines 7-18: the (G, 6) twists to apply this iteration.
+
+        Line 7, the Jacobian J~ (Eqs. 5-8); lines 8-9, the stretching correction Pdot_s
+        (Algorithm 1); line 10, qdot = J~+ (Pdot + Pdot_s) (Eq. 10); lines 11-15, for each
+        gripper with an obstacle, the blend of Eq. 13 with `closest[g]` =
+        (p_gripper, p_obstacle) from the world's collision detector (None: no obstacle);
+        lines 16-18, the step clamp to alpha. The result is what MoveToConfiguration adds
+        to q_t (not subtracts: see `apply_twist`).
+        """
+        points, gripper_poses = self._check_state(points, gripper_poses)
+        desired = _checks.finite_array(desired, "desired", points.shape)
+        closest = self._check_closest(closest)
+
+        J = self._jacobian(points, gripper_poses)
+        correction = self.stretch_limits(points)
+        if len(self.moving) < 6:
+            J = J[:, (6 * np.arange(self.n_grippers)[:, None] + self.moving).ravel()]
+        solved = _apply_pseudo_inverse(J, (desired + correction).ravel())
+        qdot = solved.reshape(self.n_grippers, len(self.moving))
+
+        for g, pair in enumerate(closest):
+            if pair is not None:
+                p_gripper, p_obstacle = pair
+                qdot[g] = _avoid_obstacle(
+                    qdot[g], gripper_poses[g], p_gripper, p_obstacle, self.beta, self.moving
+                )
+
+        twists = np.zeros((self.n_grippers, 6))
+        twists[:, self.moving] = _clamp_step(qdot, self.alpha)
+        return twists
+
+    def _jacobian(self, points, gripper_poses):
+        return _jacobian(
+            points,
+            gripper_poses,
+            self.weights,
+            self.lever_points,
+            self.rotation,
+            self.rotation_scale,
+        )
+
+    def _check_state(self, points, gripper_poses):
+        points = _checks.points(points)
+        if len(points) != len(self.D):
+            raise ValueError(f"points must have {len(self.D)} rows to match D, got {len(points)}")
+        return points, _checks.poses(gripper_poses, self.n_grippers)
+
+    def _check_closest(self, closest):
+        if closest is None:
+            return [None] * self.n_grippers
+        closest = list(closest)
+        if len(closest) != self.n_grippers:
+            raise ValueError(
+                f"closest must have one entry per gripper ({self.n_grippers}), got {len(closest)}"
+            )
+        checked = []
+        for g, pair in enumerate(closest):
+            if pair is None:
+                checked.append(None)
+                continue
+            pair = _checks.finite_array(pair, f"closest[{g}]", (2, 3))
+            checked.append((pair[0], pair[1]))
+        return checked

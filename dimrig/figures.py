@@ -1,0 +1,128 @@
+"""`python -m dimrig figures`: regenerate the paper's figures into figures/.
+
+Each figure of the paper is listed here with its caption and the part of the book that
+makes it. A figure whose maker is not built yet is reported as missing, and the index
+figures/README.md says so, so that `make figures` always tells the truth about what it made.
+"""
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+
+@dataclass(frozen=True)
+class Figure:
+    name: str
+    caption: str  # the paper's caption, shortened
+    needs: str  # what makes it, and which issue builds that
+    make: object = None  # make(out_dir, quick) -> list of written paths, once it exists
+
+
+FIGURES = [
+    Figure(
+        "fig1",
+        "Diminishing rigidity: twine moved from one end",
+        "dimrig.worlds.PlanarRope and chapter 1 ([2 of 6])",
+    ),
+    Figure(
+        "fig2",
+        "Snapshots of the rope winding around a cylinder",
+        "dimrig.worlds.BulletRope and experiments.rope_winding ([3 of 6])",
+    ),
+    Figure(
+        "fig3",
+        "Rope winding: rho against iteration for k from 0.2 to 2.0 per unit",
+        "experiments.rope_winding ([3 of 6])",
+    ),
+    Figure(
+        "fig4",
+        "Rope winding: rho against iteration for several noise levels",
+        "experiments.rope_winding ([3 of 6])",
+    ),
+    Figure(
+        "fig5",
+        "Snapshots of the cloth spreading across a table",
+        "dimrig.worlds.BulletCloth and experiments.cloth_spreading ([4 of 6])",
+    ),
+    Figure(
+        "fig6",
+        "Snapshots of collaborative folding with the plane of symmetry",
+        "experiments.collaborative_folding ([4 of 6])",
+    ),
+    Figure(
+        "fig7",
+        "Cloth spreading: rho against iteration for several noise levels",
+        "experiments.cloth_spreading ([4 of 6])",
+    ),
+    Figure(
+        "fig8",
+        "Snapshots of the stretching compensation",
+        "experiments.stretching_compensation ([4 of 6])",
+    ),
+]
+
+
+def _parse(argv):
+    parser = argparse.ArgumentParser(
+        prog="python -m dimrig figures", description="Regenerate the paper's figures."
+    )
+    parser.add_argument("--quick", action="store_true", help="short runs, for a first look")
+    parser.add_argument("--only", default=None, help="comma-separated figure names, e.g. fig3,fig7")
+    parser.add_argument("--out", default="figures", help="output folder (default: figures)")
+    args = parser.parse_args(argv)
+    known = [figure.name for figure in FIGURES]
+    if args.only is None:
+        args.only = known
+    else:
+        args.only = [name.strip() for name in args.only.split(",") if name.strip()]
+        unknown = [name for name in args.only if name not in known]
+        if unknown or not args.only:
+            parser.error(
+                f"--only: unknown figure {', '.join(unknown) or '(none given)'}; "
+                f"choose from {', '.join(known)}"
+            )
+    return args
+
+
+def _index(made, missing):
+    lines = [
+        "# The paper's figures, regenerated",
+        "",
+        "Written by `make figures` (`python -m dimrig figures`); do not edit by hand.",
+        "",
+        "| figure | the paper's caption | status |",
+        "| --- | --- | --- |",
+    ]
+    for figure in FIGURES:
+        if figure.name in made:
+            status = ", ".join(f"`{Path(path).name}`" for path in made[figure.name])
+        elif figure.name in missing:
+            status = f"not made yet: needs {figure.needs}"
+        else:
+            status = "not requested in this run"
+        lines.append(f"| {figure.name} | {figure.caption} | {status} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    args = _parse(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    made, missing = {}, []
+    for figure in FIGURES:
+        if figure.name not in args.only:
+            continue
+        if figure.make is None:
+            missing.append(figure.name)
+            print(f"{figure.name}: not made yet, needs {figure.needs}")
+        else:
+            made[figure.name] = figure.make(out, args.quick)
+            print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name])}")
+    (out / "README.md").write_text(_index(made, missing))
+    print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

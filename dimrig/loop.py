@@ -1,0 +1,86 @@
+"""The main loop, Algorithm 3, run against a world, and the History it records."""
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from . import _checks
+
+
+@dataclass
+class History:
+    """What a run did, one row per iteration, each row the state when the iteration began.
+
+    errors (T,) the task's rho on the true points; gripper_poses (T, G, 4, 4); points
+    (T, P, 3) the true positions; clearance (T, G) each gripper's distance to its nearest
+    obstacle (inf where it has none); stretch (T,) the largest (E_ij - D_ij) / D_ij;
+    coverage (T,) the fraction of targets covered (NaN for a task without coverage);
+    commands (T, G, 6) the twists the controller sent.
+    """
+
+    errors: np.ndarray
+    gripper_poses: np.ndarray
+    points: np.ndarray
+    clearance: np.ndarray
+    stretch: np.ndarray
+    coverage: np.ndarray
+    commands: np.ndarray
+
+    def __len__(self):
+        return len(self.errors)
+
+    def save(self, path):
+        """Write the arrays to one .npz file."""
+        np.savez_compressed(path, **{f.name: getattr(self, f.name) for f in fields(self)})
+
+    @classmethod
+    def load(cls, path):
+        with np.load(path) as data:
+            return cls(**{f.name: data[f.name] for f in fields(cls)})
+
+
+def run(world, task, controller, iterations, noise=0.0, seed=0):
+    """MainLoop, Algorithm 3: `iterations` passes of sense, plan and move.
+
+    Each pass senses the points (line 3) and adds zero-mean Gaussian noise of standard
+    deviation `noise` metres to them (the paper's sensor model, drawn from a Generator
+    seeded by `seed`), senses the gripper poses (line 4), asks the task for targets and the
+    desired displacement (lines 5-6), asks the world for each gripper's closest obstacle
+    point, lets `controller.step` do lines 7-18, and sends the twists to the world
+    (line 19, MoveToConfiguration(q_t + qdot)). The controller sees only what a real sensor
+    would: noisy points, gripper poses, closest points. The History records the true state.
+    """
+    iterations = _checks.count(iterations, "iterations")
+    noise = _checks.nonnegative(noise, "noise")
+    world_dofs = set(np.asarray(world.dofs).tolist())
+    if not set(controller.dofs.tolist()) <= world_dofs:
+        raise ValueError(
+            f"controller.dofs {controller.dofs.tolist()} must be among the world's dofs "
+            f"{sorted(world_dofs)}: build the Controller with dofs=world.dofs"
+        )
+    rng = np.random.default_rng(seed)
+    G = controller.n_grippers
+    rows = {f.name: [] for f in fields(History)}
+    for _ in range(iterations):
+        true_points = np.asarray(world.sense_points(), dtype=float)
+        sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
+        poses = np.asarray(world.gripper_poses(), dtype=float)
+        targets = task.targets(sensed)
+        desired = task.desired(sensed, targets)
+        closest = [world.closest(g) for g in range(G)]
+        qdot = controller.step(sensed, poses, desired, closest)
+
+        true_targets = task.targets(true_points)
+        rows["errors"].append(task.error(true_points, true_targets))
+        rows["gripper_poses"].append(poses)
+        rows["points"].append(true_points)
+        rows["clearance"].append(
+            [np.inf if pair is None else np.linalg.norm(np.subtract(*pair)) for pair in closest]
+        )
+        rows["stretch"].append(controller.stretch_limits.strain(true_points))
+        coverage = getattr(task, "coverage", None)
+        rows["coverage"].append(np.nan if coverage is None else coverage(true_points, true_targets))
+        rows["commands"].append(qdot)
+
+        world.move_grippers(qdot)
+    return History(**{name: np.asarray(values, dtype=float) for name, values in rows.items()})

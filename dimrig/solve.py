@@ -1,0 +1,67 @@
+"""The pseudo-inverse of Eq. 9 and the step clamp of Algorithm 3 (lines 16-18)."""
+
+import numpy as np
+
+from . import _checks
+
+# Below this ratio of the smallest to the largest eigenvalue of A^T A (A A^T for a wide A),
+# A is treated as rank-deficient: the normal equations would amplify rounding by > 1e10.
+RANK_TOLERANCE = 1e-10
+# Damping of the fallback, relative to the largest eigenvalue, so it does not depend on units.
+DAMPING = 1e-8
+
+
+def pseudo_inverse(A, *, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
+    """A+ for Eq. 9 (qdot = J+ Pdot) and Eq. 11 (J_p+).
+
+    Footnote 2 writes A+ = (A^T A)^-1 A^T "for any matrix A"; that holds only when A has
+    full column rank. So: a tall A of full column rank gets exactly (A^T A)^-1 A^T; a wide A
+    of full row rank gets A^T (A A^T)^-1 (the Moore-Penrose inverse, which Eq. 11 needs for
+    the 3 x 6 point Jacobian); a rank-deficient A (say, a huge k leaves only the grasped
+    points with any weight) gets the damped least-squares inverse
+    (A^T A + mu^2 I)^-1 A^T with mu^2 = damping * the largest eigenvalue of A^T A, which is
+    finite and bounded, never NaN.
+
+    >>> A = np.array([[1.0, 0.0], [0.0, 2.0], [0.0, 0.0]])
+    >>> pseudo_inverse(A)
+    array([[1. , 0. , 0. ],
+           [0. , 0.5, 0. ]])
+    """
+    A = _checks.finite_array(A, "A", (None, None))
+    rank_tolerance = _checks.nonnegative(rank_tolerance, "rank_tolerance")
+    damping = _checks.positive(damping, "damping")
+    return _apply_pseudo_inverse(A, np.eye(A.shape[0]), rank_tolerance, damping)
+
+
+def _apply_pseudo_inverse(A, B, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
+    """A+ @ B, solved from the normal equations without forming A+ (B: vector or matrix)."""
+    wide = A.shape[0] < A.shape[1]
+    gram = A @ A.T if wide else A.T @ A
+    eigenvalues = np.linalg.eigvalsh(gram)
+    largest = eigenvalues[-1]
+    if largest <= 0.0:
+        return np.zeros((A.shape[1],) + np.shape(B)[1:])
+    if eigenvalues[0] <= rank_tolerance * largest:
+        gram = gram + damping * largest * np.eye(len(gram))
+    if wide:
+        return A.T @ np.linalg.solve(gram, B)
+    return np.linalg.solve(gram, A.T @ B)
+
+
+def clamp_step(qdot, alpha):
+    """Algorithm 3, lines 16-18: if |qdot| > alpha then qdot <- alpha qdot / |qdot|.
+
+    The norm is taken over the whole command, all grippers and all six components at once,
+    as printed; the direction is kept, only the length is capped.
+
+    >>> clamp_step([3.0, 4.0], 1.0)
+    array([0.6, 0.8])
+    """
+    qdot = _checks.finite_array(qdot, "qdot")
+    alpha = _checks.positive(alpha, "alpha")
+    return _clamp_step(qdot, alpha)
+
+
+def _clamp_step(qdot, alpha):
+    length = np.linalg.norm(qdot)
+    return qdot * (alpha / length) if length > alpha else qdot

@@ -1,0 +1,110 @@
+import numpy as np
+import pytest
+from helpers import Matching, RigidWorld
+
+import dimrig
+from dimrig import reference
+from dimrig.tasks import Coverage
+
+
+def test_coverage_sums_the_pulls_of_each_points_uncovered_targets():
+    points = np.array([[0, 0, 0], [1, 0, 0]], float)
+    targets = np.array([[0, 1, 0], [0, -2, 0], [1.005, 0, 0], [3, 0, 0]], float)
+    task = Coverage(targets, covered=0.01)
+    desired = task.desired(points, task.targets(points))
+    np.testing.assert_allclose(desired[0], [0, 1, 0] + np.array([0, -2, 0]))
+    np.testing.assert_allclose(desired[1], [2, 0, 0])  # the covered target adds nothing
+    assert task.error(points, targets) == pytest.approx(1 + 2 + 0.005 + 2)
+    assert task.coverage(points, targets) == pytest.approx(0.25)
+
+
+def _rigid_setup(obstacles=(), seed=0):
+    rng = np.random.default_rng(seed)
+    local = rng.normal(size=(10, 3)) * 0.2
+    world = RigidWorld(local, np.eye(4), obstacles=obstacles)
+    goal = dimrig.pose_from([0.3, -0.2, 0.5], [0.3, 0.1, -0.1])
+    task = Matching(local @ goal[:3, :3].T + goal[:3, 3])
+    D = dimrig.geodesic_distances(world.rest_points)
+    controller = dimrig.Controller(
+        D, world.grasped, k=0.0, lam=0.01, beta=50.0, alpha=0.01, lever="point"
+    )
+    return world, task, controller
+
+
+def test_run_drives_a_rigid_object_onto_its_targets():
+    world, task, controller = _rigid_setup()
+    history = dimrig.run(world, task, controller, iterations=150)
+    assert len(history) == 150
+    assert history.points.shape == (150, 10, 3)
+    assert history.gripper_poses.shape == (150, 1, 4, 4)
+    assert history.commands.shape == (150, 1, 6)
+    assert history.errors[-1] < 0.02 * history.errors[0]
+    assert np.all(np.isinf(history.clearance))
+    assert np.all(np.isnan(history.coverage))  # not a coverage task
+    np.testing.assert_allclose(history.stretch, 0, atol=1e-9)  # rigid: no pair stretches
+    assert np.all(np.linalg.norm(history.commands, axis=(1, 2)) <= 0.01 + 1e-12)
+
+
+def test_run_keeps_the_gripper_off_an_obstacle_in_its_way():
+    obstacle = [((0.15, 0.05, -0.05), 0.05)]  # on the straight path of the gripper
+    world, task, controller = _rigid_setup(obstacle)
+    history = dimrig.run(world, task, controller, iterations=200)
+    assert history.clearance.min() > 0.0
+    free_world, free_task, free_controller = _rigid_setup()
+    free = dimrig.run(free_world, free_task, free_controller, iterations=200)
+    distances = np.linalg.norm(free.gripper_poses[:, 0, :3, 3] - obstacle[0][0], axis=1)
+    assert distances.min() < 0.05  # unguarded, the same gripper would pass through it
+
+
+def test_run_is_the_literal_main_loop():
+    for noise in (0.0, 0.01):
+        world, task, controller = _rigid_setup([((0.15, 0.05, -0.05), 0.05)], seed=1)
+        history = dimrig.run(world, task, controller, iterations=40, noise=noise, seed=3)
+        world, task, _ = _rigid_setup([((0.15, 0.05, -0.05), 0.05)], seed=1)
+        errors = reference.main_loop(
+            world,
+            task,
+            controller.D,
+            k=0.0,
+            lam=0.01,
+            beta=50.0,
+            alpha=0.01,
+            iterations=40,
+            lever="point",
+            noise=noise,
+            seed=3,
+        )
+        np.testing.assert_allclose(history.errors, errors, rtol=1e-9)
+
+
+def test_noise_is_seeded():
+    runs = []
+    for seed in (1, 1, 2):
+        world, task, controller = _rigid_setup()
+        runs.append(dimrig.run(world, task, controller, 20, noise=0.02, seed=seed).errors)
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert not np.allclose(runs[0], runs[2])
+
+
+def test_run_refuses_a_controller_that_moves_what_the_world_cannot():
+    world, task, controller = _rigid_setup()
+    world.dofs = (0, 1, 5)
+    with pytest.raises(ValueError, match="dofs"):
+        dimrig.run(world, task, controller, 5)
+
+
+def test_history_survives_a_round_trip(tmp_path):
+    world, task, controller = _rigid_setup()
+    history = dimrig.run(world, task, controller, 5)
+    history.save(tmp_path / "run.npz")
+    loaded = dimrig.History.load(tmp_path / "run.npz")
+    np.testing.assert_array_equal(loaded.points, history.points)
+    np.testing.assert_array_equal(loaded.errors, history.errors)
+
+
+def test_run_records_coverage_for_a_coverage_task():
+    world, _, controller = _rigid_setup()
+    targets = world.sense_points() + [0.05, 0.0, 0.0]
+    history = dimrig.run(world, Coverage(targets, covered=0.005), controller, 60)
+    assert history.coverage[0] == 0.0 and history.coverage[-1] == 1.0
+    assert history.errors[-1] < 0.1 * history.errors[0]
