@@ -8,6 +8,8 @@ surfacing as a NaN three cells later.
 import numpy as np
 
 ROTATION_TOLERANCE = 1e-6
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+_IDENTITY = np.eye(3)
 
 
 def finite_array(value, name, shape=None):
@@ -134,10 +136,10 @@ def poses(value, n_grippers=None, name="gripper_poses"):
 
 
 def _check_rotation(T, name):
-    if np.abs(T[:, 3] - [0.0, 0.0, 0.0, 1.0]).max() > ROTATION_TOLERANCE:
+    if np.abs(T[:, 3] - _LAST_ROW).max() > ROTATION_TOLERANCE:
         raise ValueError(f"{name} must have last row [0, 0, 0, 1] (a homogeneous transform)")
     R = T[:, :3, :3]
-    orthonormal = np.abs(R.transpose(0, 2, 1) @ R - np.eye(3)).max(axis=(1, 2))
+    orthonormal = np.abs(R.transpose(0, 2, 1) @ R - _IDENTITY).max(axis=(1, 2))
     bad = (orthonormal > ROTATION_TOLERANCE) | (np.linalg.det(R) <= 0)
     if np.any(bad):
         which = int(np.argmax(bad))

@@ -1,13 +1,14 @@
 """The pseudo-inverse of Eq. 9 and the step clamp of Algorithm 3 (lines 16-18)."""
 
 import numpy as np
+from scipy.linalg import lapack
 
 from . import _checks
 
-# Below this ratio of the smallest to the largest eigenvalue of A^T A (A A^T for a wide A),
-# A is treated as rank-deficient: the normal equations would amplify rounding by > 1e10.
+# A^T A (A A^T for a wide A) counts as singular when LAPACK's estimate of its reciprocal
+# condition number is below this: the normal equations would amplify rounding by > 1e10.
 RANK_TOLERANCE = 1e-10
-# Damping of the fallback, relative to the largest eigenvalue, so it does not depend on units.
+# Damping of the fallback, relative to the size of A^T A, so that it does not depend on units.
 DAMPING = 1e-8
 
 
@@ -18,9 +19,10 @@ def pseudo_inverse(A, *, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
     full column rank. So: a tall A of full column rank gets exactly (A^T A)^-1 A^T; a wide A
     of full row rank gets A^T (A A^T)^-1 (the Moore-Penrose inverse, which Eq. 11 needs for
     the 3 x 6 point Jacobian); a rank-deficient A (say, a huge k leaves only the grasped
-    points with any weight) gets the damped least-squares inverse
-    (A^T A + mu^2 I)^-1 A^T with mu^2 = damping * the largest eigenvalue of A^T A, which is
-    finite and bounded, never NaN.
+    points with any weight) gets the damped least-squares inverse (A^T A + mu^2 I)^-1 A^T,
+    which is finite and bounded, never NaN. "Rank-deficient" means that the Cholesky factorisation of
+    A^T A fails or that LAPACK's estimate of its reciprocal condition number is below
+    `rank_tolerance`; mu^2 = damping * |A^T A|_1 then.
 
     >>> A = np.array([[1.0, 0.0], [0.0, 2.0], [0.0, 0.0]])
     >>> pseudo_inverse(A)
@@ -34,18 +36,25 @@ def pseudo_inverse(A, *, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
 
 
 def _apply_pseudo_inverse(A, B, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
-    """A+ @ B, solved from the normal equations without forming A+ (B: vector or matrix)."""
+    """A+ @ B, solved from the normal equations without forming A+ (B: vector or matrix).
+
+    LAPACK is called directly: for the 12 x 12 systems of a step, numpy's wrappers cost
+    more than the arithmetic.
+    """
     wide = A.shape[0] < A.shape[1]
     gram = A @ A.T if wide else A.T @ A
-    eigenvalues = np.linalg.eigvalsh(gram)
-    largest = eigenvalues[-1]
-    if largest <= 0.0:
+    size = np.abs(gram).sum(axis=0).max()  # the 1-norm, which dpocon needs
+    if size == 0.0:
         return np.zeros((A.shape[1],) + np.shape(B)[1:])
-    if eigenvalues[0] <= rank_tolerance * largest:
-        gram = gram + damping * largest * np.eye(len(gram))
-    if wide:
-        return A.T @ np.linalg.solve(gram, B)
-    return np.linalg.solve(gram, A.T @ B)
+    rhs = B if wide else A.T @ B
+    factor, failed = lapack.dpotrf(gram)
+    if failed or lapack.dpocon(factor, size)[0] < rank_tolerance:
+        damped = gram + damping * size * np.eye(len(gram))
+        factor, failed = lapack.dpotrf(damped)
+        if failed:
+            raise np.linalg.LinAlgError("the damped normal equations are not positive definite")
+    solution, _ = lapack.dpotrs(factor, rhs)
+    return A.T @ solution if wide else solution
 
 
 def clamp_step(qdot, alpha):
