@@ -161,6 +161,13 @@ def dofs(value, name="dofs"):
     return np.sort(array)
 
 
+def flag(value, name):
+    """A bool (numpy's too); a string such as "False" is refused, not read as True."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
 def lever(value):
     if value not in ("grasp", "point"):
         raise ValueError(f'lever must be "grasp" or "point", got {value!r}')

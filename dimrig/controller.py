@@ -50,7 +50,7 @@ class Controller:
         self.lam = self.stretch_limits.lam
         self.beta = _checks.nonnegative(beta, "beta")
         self.alpha = _checks.positive(alpha, "alpha")
-        self.rotation = bool(rotation)
+        self.rotation = _checks.flag(rotation, "rotation")
         self.rotation_scale = _checks.nonnegative(rotation_scale, "rotation_scale")
         self.lever = _checks.lever(lever)
         self.dofs = _checks.dofs(dofs)

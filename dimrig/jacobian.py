@@ -34,6 +34,9 @@ def geodesic_distances(rest_points, edges=None):
         raise ValueError(f"edges must be an (E, 2) integer array of point indices, got {edges!r}")
     if edges.size and (edges.min() < 0 or edges.max() >= len(rest)):
         raise ValueError(f"edges must hold point indices in [0, {len(rest)})")
+    # An edge listed twice (each triangle of a mesh lists its sides) must count once: a
+    # sparse matrix would add the two lengths.
+    edges = np.unique(np.sort(edges, axis=1), axis=0)
     lengths = np.linalg.norm(rest[edges[:, 0]] - rest[edges[:, 1]], axis=1)
     # Zero-length edges would vanish from a sparse matrix; they join coincident points.
     lengths = np.maximum(lengths, np.finfo(float).tiny)
@@ -114,6 +117,7 @@ def jacobian(
     k = _checks.nonnegative(k, "k")
     rotation_scale = _checks.nonnegative(rotation_scale, "rotation_scale")
     lever = _checks.lever(lever)
+    rotation = _checks.flag(rotation, "rotation")
     lever_points = closest_grasped(D, grasped) if lever == "grasp" else None
     return _jacobian(
         points, gripper_poses, _rigidity(D, grasped, k), lever_points, rotation, rotation_scale

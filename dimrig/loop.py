@@ -62,9 +62,10 @@ def run(world, task, controller, iterations, noise=0.0, seed=0):
     G = controller.n_grippers
     rows = {f.name: [] for f in fields(History)}
     for _ in range(iterations):
-        true_points = np.asarray(world.sense_points(), dtype=float)
+        # Copies: a world may hand out a buffer that it later updates in place.
+        true_points = np.array(world.sense_points(), dtype=float)
         sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
-        poses = np.asarray(world.gripper_poses(), dtype=float)
+        poses = np.array(world.gripper_poses(), dtype=float)
         targets = task.targets(sensed)
         desired = task.desired(sensed, targets)
         closest = [world.closest(g) for g in range(G)]

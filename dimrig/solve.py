@@ -20,9 +20,10 @@ def pseudo_inverse(A, *, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
     of full row rank gets A^T (A A^T)^-1 (the Moore-Penrose inverse, which Eq. 11 needs for
     the 3 x 6 point Jacobian); a rank-deficient A (say, a huge k leaves only the grasped
     points with any weight) gets the damped least-squares inverse (A^T A + mu^2 I)^-1 A^T,
-    which is finite and bounded, never NaN. "Rank-deficient" means that the Cholesky factorisation of
-    A^T A fails or that LAPACK's estimate of its reciprocal condition number is below
-    `rank_tolerance`; mu^2 = damping * |A^T A|_1 then.
+    which is finite and bounded, never NaN. "Rank-deficient" means that the Cholesky
+    factorisation of A^T A fails or that LAPACK's estimate of its reciprocal condition
+    number is below `rank_tolerance` (so A itself is treated as singular beyond a
+    condition number of about 1e5); mu^2 = damping * |A^T A|_1 then.
 
     >>> A = np.array([[1.0, 0.0], [0.0, 2.0], [0.0, 0.0]])
     >>> pseudo_inverse(A)
@@ -30,9 +31,17 @@ def pseudo_inverse(A, *, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
            [0. , 0.5, 0. ]])
     """
     A = _checks.finite_array(A, "A", (None, None))
+    if A.size == 0:
+        raise ValueError(f"A must have at least one row and one column, got shape {A.shape}")
     rank_tolerance = _checks.nonnegative(rank_tolerance, "rank_tolerance")
     damping = _checks.positive(damping, "damping")
-    return _apply_pseudo_inverse(A, np.eye(A.shape[0]), rank_tolerance, damping)
+    # Scaled to a largest entry of 1 first, so that A^T A neither underflows nor overflows;
+    # (A / s)+ / s = A+. The controller's own calls skip this: its J is of order 1 already.
+    scale = np.abs(A).max()
+    if scale == 0.0:
+        return np.zeros(A.T.shape)
+    inverse = _apply_pseudo_inverse(A / scale, np.eye(A.shape[0]), rank_tolerance, damping)
+    return inverse / scale
 
 
 def _apply_pseudo_inverse(A, B, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):

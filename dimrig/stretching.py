@@ -29,10 +29,14 @@ class StretchLimits:
         # Compare squared lengths, so that only the few stretched pairs need a square root.
         self.limit_squared = (self.rest + self.lam) ** 2
 
-    def __call__(self, points):
+    def _check(self, points):
         points = _checks.points(points)
         if len(points) != self.n_points:
             raise ValueError(f"points must have {self.n_points} rows to match D, got {len(points)}")
+        return points
+
+    def __call__(self, points):
+        points = self._check(points)
         correction = np.zeros(3 * self.n_points)
         if self.n_points < 2:
             return correction.reshape(-1, 3)
@@ -50,7 +54,7 @@ class StretchLimits:
 
     def strain(self, points):
         """The largest relative stretch max (E_ij - D_ij) / D_ij over pairs with D_ij > 0."""
-        points = _checks.points(points)
+        points = self._check(points)
         apart = self.rest > 0
         if not np.any(apart):
             return 0.0
@@ -88,8 +92,4 @@ def strain(points, D):
     >>> strain([[0, 0, 0], [1.1, 0, 0]], geodesic_distances([[0, 0, 0], [1, 0, 0]]))
     0.1...
     """
-    limits = StretchLimits(D, 0.0)
-    points = _checks.points(points)
-    if len(points) != limits.n_points:
-        raise ValueError(f"points must have {limits.n_points} rows to match D, got {len(points)}")
-    return limits.strain(points)
+    return StretchLimits(D, 0.0).strain(points)

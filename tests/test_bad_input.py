@@ -123,6 +123,16 @@ CASES = {
     "twist wrong shape": (lambda: dimrig.apply_twist(POSE, np.zeros(3)), "twist must have shape"),
     "twist nan": (lambda: dimrig.apply_twist(POSE, [np.nan] * 6), "twist must be finite"),
     "A not a matrix": (lambda: dimrig.pseudo_inverse(np.zeros(3)), "A must have shape"),
+    "A empty": (lambda: dimrig.pseudo_inverse(np.zeros((0, 3))), "A must have at least one"),
+    "rotation not a bool": (
+        lambda: dimrig.jacobian(POINTS, POSES, [[0]], D, 1.0, rotation="False"),
+        "rotation must be True or False",
+    ),
+    "controller rotation": (lambda: controller(rotation="no"), "rotation must be True or False"),
+    "strain limits mismatch": (
+        lambda: dimrig.stretching.StretchLimits(D, 0.1).strain(POINTS[:2]),
+        "points must have 4 rows",
+    ),
     "A text": (lambda: dimrig.pseudo_inverse("J"), "A must be an array of numbers"),
     # controller
     "controller k": (lambda: controller(k=-1), "k must be >= 0"),

@@ -100,6 +100,14 @@ def test_geodesic_distances_follow_the_edges():
     np.testing.assert_allclose(D, D.T)
 
 
+def test_an_edge_listed_twice_counts_once():
+    rest = chain(3, 2.0)
+    once = dimrig.geodesic_distances(rest, [[0, 1], [1, 2]])
+    twice = dimrig.geodesic_distances(rest, [[0, 1], [1, 0], [0, 1], [1, 2]])
+    np.testing.assert_allclose(twice, once)
+    assert once[0, 2] == pytest.approx(2.0)
+
+
 def test_geodesic_distances_of_a_straight_chain_are_euclidean():
     rest = chain(10)
     edges = np.c_[np.arange(9), np.arange(1, 10)]

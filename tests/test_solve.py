@@ -39,3 +39,8 @@ def test_clamp_holds_the_step_length_and_keeps_its_direction():
     np.testing.assert_allclose(clamped / 0.5, qdot / 13.0)
     small = np.array([0.1, 0.0, 0.0])
     np.testing.assert_array_equal(dimrig.clamp_step(small, 0.5), small)
+
+
+def test_tiny_and_huge_matrices_are_inverted_not_zeroed():
+    np.testing.assert_allclose(dimrig.pseudo_inverse([[1e-170]]), [[1e170]])
+    np.testing.assert_allclose(dimrig.pseudo_inverse([[1e160], [0.0]]), [[1e-160, 0.0]])

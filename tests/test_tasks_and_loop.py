@@ -56,6 +56,30 @@ def test_run_keeps_the_gripper_off_an_obstacle_in_its_way():
     assert distances.min() < 0.05  # unguarded, the same gripper would pass through it
 
 
+class BufferWorld(RigidWorld):
+    """Hands out its own arrays and updates them in place, as a simulator binding may."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.buffer = self.pose[None].copy()
+
+    def gripper_poses(self):
+        return self.buffer
+
+    def move_grippers(self, qdot):
+        super().move_grippers(qdot)
+        self.buffer[0] = self.pose
+
+
+def test_history_keeps_each_iterations_state_not_a_reference_to_the_worlds():
+    _, task, controller = _rigid_setup()
+    world = BufferWorld(np.zeros((10, 3)) + [0.1, 0, 0], np.eye(4))
+    history = dimrig.run(world, task, controller, 3)
+    origins = history.gripper_poses[:, 0, :3, 3]
+    assert not np.allclose(origins[0], origins[-1])
+    np.testing.assert_array_equal(origins[0], [0, 0, 0])
+
+
 def test_run_is_the_literal_main_loop():
     for noise in (0.0, 0.01):
         world, task, controller = _rigid_setup([((0.15, 0.05, -0.05), 0.05)], seed=1)
