@@ -1,0 +1,251 @@
+"""Checkers for the chapters' exercises: run the reader's function, say what is wrong.
+
+Each `check_*` calls the reader's function on inputs chosen so that the usual mistakes show
+(a transposed block, a flipped sign, the printed misprint of Algorithm 1), compares with
+the library's answer, and returns a Feedback that reads as advice, not as a traceback.
+The teacher's answers are in `dimrig.exercises.solutions`.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import geodesic_distances, point_jacobian, rigidity, stretching_correction
+from ..kinematics import pose_from
+from ..tasks import Coverage
+
+
+@dataclass
+class Feedback:
+    """The verdict on one exercise: `passed`, and what the checker saw."""
+
+    exercise: str
+    passed: bool
+    messages: list = field(default_factory=list)
+
+    def __str__(self):
+        head = f"{self.exercise}: {'correct' if self.passed else 'not yet'}"
+        return "\n".join([head] + [f"  - {message}" for message in self.messages])
+
+    __repr__ = __str__
+
+    def __bool__(self):
+        return self.passed
+
+
+def _call(exercise, function, *args):
+    """The reader's result as a float array, or the Feedback that explains why there is none."""
+    try:
+        result = function(*args)
+    except Exception as error:  # the reader's code: any failure is feedback, not a crash
+        return None, Feedback(
+            exercise, False, [f"your function raised {type(error).__name__}: {error}"]
+        )
+    try:
+        return np.asarray(result, dtype=float), None
+    except (TypeError, ValueError):
+        return None, Feedback(
+            exercise,
+            False,
+            [f"your function returned {type(result).__name__}, not an array of numbers"],
+        )
+
+
+def _shape_feedback(exercise, result, expected, hint):
+    if result.shape == expected.shape:
+        return None
+    message = f"the result has shape {result.shape}, expected {expected.shape}"
+    if result.shape == expected.shape[::-1]:
+        message += f": it looks transposed ({hint})"
+    return Feedback(exercise, False, [message])
+
+
+def check_rigidity(function):
+    """Chapter 1/2: `function(D, grasped, k)` -> (P, G) rigidities, Eqs. 3-4."""
+    exercise = "rigidity (Eqs. 3-4)"
+    rest = np.c_[np.linspace(0, 1, 11), np.zeros(11), np.zeros(11)]
+    D = geodesic_distances(rest)
+    grasped, k = [np.array([0, 1]), np.array([10])], 3.0
+    expected = rigidity(D, grasped, k)
+    result, failure = _call(exercise, function, D, grasped, k)
+    if failure is not None:
+        return failure
+    failure = _shape_feedback(
+        exercise, result, expected, "one row per point, one column per gripper"
+    )
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(
+            exercise,
+            True,
+            ["w = exp(-k d) to the nearest grasped point, for every point and gripper"],
+        )
+    messages = []
+    if np.any(result > 1 + 1e-9):
+        messages.append("some w exceed 1: the exponent must be -k d (rigidity falls with distance)")
+    farthest = np.exp(-k * np.stack([D[:, g].max(axis=1) for g in grasped], axis=1))
+    if np.allclose(result, farthest, atol=1e-9):
+        messages.append("you used the farthest grasped point; Eq. 3 takes the closest one (argmin)")
+    if not np.allclose(result[[0, 1], 0], 1.0):
+        messages.append("grasped points must have w = 1 (they move rigidly with the gripper)")
+    if not messages:
+        worst = np.unravel_index(np.argmax(np.abs(result - expected)), expected.shape)
+        messages.append(
+            f"w[{worst[0]}, {worst[1]}] is {result[worst]:.4g}, expected "
+            f"{expected[worst]:.4g} (distance {D[worst[0], 0]:.2f} m from node 0)"
+        )
+    return Feedback(exercise, False, messages)
+
+
+def check_rotation_block(function):
+    """Chapter 2: `function(R, r)` -> the 3 x 3 block of Eq. 6, columns R[:, n] x r."""
+    exercise = "rotation block (Eq. 6)"
+    rng = np.random.default_rng(7)
+    R = pose_from(rng.normal(size=3))[:3, :3]
+    r = rng.normal(size=3)
+    expected = np.column_stack([np.cross(R[:, n], r) for n in range(3)])
+    result, failure = _call(exercise, function, R, r)
+    if failure is not None:
+        return failure
+    if result.shape != (3, 3):
+        return Feedback(exercise, False, [f"the block must be 3 x 3, got shape {result.shape}"])
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(exercise, True, ["column n is R[:, n] x r, as Eq. 6 writes"])
+    diagnoses = [
+        (-expected, "the sign is flipped: Eq. 6 has R[:, n] x r, not r x R[:, n]"),
+        (expected.T, "the block is transposed: each cross product is a column, not a row"),
+        (
+            np.column_stack([np.cross(R[n], r) for n in range(3)]),
+            "you crossed the rows of R; Eq. 6 uses its columns R[:, n], the gripper's axes",
+        ),
+    ]
+    for wrong, message in diagnoses:
+        if np.allclose(result, wrong, atol=1e-9):
+            return Feedback(exercise, False, [message])
+    return Feedback(
+        exercise,
+        False,
+        [
+            "not R[:, n] x r in column n; check it on R = I, "
+            "r = (1, 0, 0): the columns are 0, (0, 0, -1), (0, 1, 0)"
+        ],
+    )
+
+
+def check_stretching_correction(function):
+    """Chapter 3: `function(points, D, lam)` -> (P, 3), Algorithm 1 with its condition fixed."""
+    exercise = "stretching correction (Algorithm 1)"
+    rest = np.c_[np.linspace(0, 0.3, 4), np.zeros(4), np.zeros(4)]
+    D = geodesic_distances(rest)
+    points = rest.copy()
+    points[3, 0] += 0.05  # the last link stretched by 5 cm
+    points[0, 0] += 0.03  # the first link squeezed by 3 cm: slack, nothing to correct
+    lam = 0.01
+    expected = stretching_correction(points, D, lam)
+    result, failure = _call(exercise, function, points, D, lam)
+    if failure is not None:
+        return failure
+    failure = _shape_feedback(exercise, result, expected, "one row per point")
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(
+            exercise,
+            True,
+            ["only pairs stretched past lambda are pulled, each half of v toward the other"],
+        )
+    messages = []
+    if np.allclose(result, _as_printed(points, D, lam), atol=1e-9):
+        messages.append(
+            "this is Algorithm 1 as printed: 'Delta - lambda < 0' fires on the pairs that "
+            "are not stretched (and pushes squeezed ones apart); it is a misprint, fire on "
+            "Delta - lambda > 0"
+        )
+    if np.allclose(result, -expected, atol=1e-9):
+        messages.append(
+            "the correction pushes the stretched pair apart: point i moves by "
+            "+v/2 toward p_j, with v = Delta (p_j - p_i)"
+        )
+    if np.allclose(result, 2 * expected, atol=1e-9):
+        messages.append("each point should get half of v, not all of it")
+    if not messages:
+        messages.append(
+            f"point 3 moves by {np.round(result[3], 4).tolist()}, expected "
+            f"{np.round(expected[3], 4).tolist()}"
+        )
+    return Feedback(exercise, False, messages)
+
+
+def _as_printed(points, D, lam):
+    """Algorithm 1 with its misprinted condition, to recognise it in an answer."""
+    offsets = points[None, :, :] - points[:, None, :]  # [i, j] = p_j - p_i
+    delta = np.linalg.norm(offsets, axis=2) - D
+    fired = np.where(delta - lam < 0, delta, 0.0)
+    np.fill_diagonal(fired, 0.0)
+    return 0.5 * np.einsum("ij,ijk->ik", fired, offsets)
+
+
+def check_null_space_projector(function):
+    """Chapter 4: `function(J_p)` -> I - J_p+ J_p, the null-space projector of Eq. 11."""
+    exercise = "null-space projector (Eq. 11)"
+    J_p = point_jacobian(pose_from([0.3, -0.2, 0.5], [0.1, 0.2, 0.0]), [0.15, 0.1, 0.05])
+    expected = np.eye(6) - np.linalg.pinv(J_p) @ J_p
+    result, failure = _call(exercise, function, J_p)
+    if failure is not None:
+        return failure
+    if result.shape != (6, 6):
+        return Feedback(
+            exercise, False, [f"the projector acts on twists: 6 x 6, got {result.shape}"]
+        )
+    if np.allclose(result, expected, atol=1e-8):
+        return Feedback(
+            exercise,
+            True,
+            ["J_p N = 0 and N N = N: what N lets through leaves the closest point still"],
+        )
+    if np.allclose(result, np.eye(6) - expected, atol=1e-8):
+        return Feedback(
+            exercise,
+            False,
+            [
+                "that is J+ J, the projector onto the motions that "
+                "do move the point; the null space is I - J+ J"
+            ],
+        )
+    messages = []
+    if not np.allclose(J_p @ result, 0, atol=1e-8):
+        messages.append("J_p @ N is not zero: a twist through N still moves the closest point")
+    if not np.allclose(result @ result, result, atol=1e-8):
+        messages.append("N @ N differs from N: a projector applied twice changes nothing more")
+    return Feedback(exercise, False, messages or ["close, but not I - J+ J"])
+
+
+def check_coverage_desired(function):
+    """Chapter 5: `function(points, targets, covered)` -> (P, 3), Section V.A's displacement."""
+    exercise = "desired displacement (Section V.A)"
+    points = np.array([[0.0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]])
+    targets = np.array([[0.0, 0.5, 0], [1.0, 0.004, 0], [2.5, 0.0, 0], [2.0, -0.3, 0]])
+    covered = 0.01
+    task = Coverage(targets, covered)
+    expected = task.desired(points, targets)
+    result, failure = _call(exercise, function, points, targets, covered)
+    if failure is not None:
+        return failure
+    failure = _shape_feedback(exercise, result, expected, "one row per rope point")
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(
+            exercise, True, ["each point is pulled by the sum of its uncovered targets"]
+        )
+    messages = []
+    if np.allclose(result, -expected, atol=1e-9):
+        messages.append("the vectors point from the targets to the rope: use target - point")
+    if abs(result[1, 1] - 0.004) < 1e-9:
+        messages.append("a covered target (within `covered` of its nearest point) must not pull")
+    if np.allclose(result[2], [0.5, 0, 0]) or np.allclose(result[2], [0, -0.3, 0]):
+        messages.append(
+            "point 2 is nearest to two targets: its displacement is the sum of both vectors"
+        )
+    return Feedback(exercise, False, messages or [f"expected {expected.tolist()}"])

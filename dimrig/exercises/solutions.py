@@ -1,0 +1,41 @@
+"""The teacher's answers to the checked exercises (the chapters do not print them)."""
+
+import numpy as np
+
+
+def rigidity(D, grasped, k):
+    w = np.zeros((len(D), len(grasped)))
+    for g, indices in enumerate(grasped):
+        for i in range(len(D)):
+            w[i, g] = np.exp(-k * min(D[i, c] for c in indices))
+    return w
+
+
+def rotation_block(R, r):
+    return np.column_stack([np.cross(R[:, 0], r), np.cross(R[:, 1], r), np.cross(R[:, 2], r)])
+
+
+def stretching_correction(points, D, lam):
+    correction = np.zeros_like(points)
+    for i in range(len(points)):
+        for j in range(i + 1, len(points)):
+            excess = np.linalg.norm(points[j] - points[i]) - D[i, j]
+            if excess > lam:
+                v = excess * (points[j] - points[i])
+                correction[i] += v / 2
+                correction[j] -= v / 2
+    return correction
+
+
+def null_space_projector(J_p):
+    return np.eye(J_p.shape[1]) - np.linalg.pinv(J_p) @ J_p
+
+
+def coverage_desired(points, targets, covered):
+    desired = np.zeros_like(points)
+    for target in targets:
+        distances = np.linalg.norm(points - target, axis=1)
+        nearest = np.argmin(distances)
+        if distances[nearest] > covered:
+            desired[nearest] += target - points[nearest]
+    return desired

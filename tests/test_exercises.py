@@ -1,0 +1,106 @@
+"""A correct answer passes; the usual wrong ones are caught with a message that helps."""
+
+import numpy as np
+import pytest
+
+from dimrig import exercises
+from dimrig.exercises import solutions
+
+
+def flipped(function):
+    return lambda *args: -np.asarray(function(*args))
+
+
+def transposed(function):
+    return lambda *args: np.asarray(function(*args)).T
+
+
+def as_printed_in_the_paper(points, D, lam):
+    """Algorithm 1 with its misprinted condition, Delta - lambda < 0."""
+    correction = np.zeros_like(points)
+    for i in range(len(points)):
+        for j in range(i + 1, len(points)):
+            delta = np.linalg.norm(points[j] - points[i]) - D[i, j]
+            if delta - lam < 0:
+                v = delta * (points[j] - points[i])
+                correction[i] += v / 2
+                correction[j] -= v / 2
+    return correction
+
+
+def farthest_grasped(D, grasped, k):
+    return np.stack([np.exp(-k * D[:, g].max(axis=1)) for g in grasped], axis=1)
+
+
+def growing(D, grasped, k):
+    return np.stack([np.exp(k * D[:, g].min(axis=1)) for g in grasped], axis=1)
+
+
+def crossing_rows(R, r):
+    return np.column_stack([np.cross(R[n], r) for n in range(3)])
+
+
+def broken(*args):
+    raise KeyError("oops")
+
+
+CHECKS = [
+    (
+        exercises.check_rigidity,
+        solutions.rigidity,
+        [
+            (transposed(solutions.rigidity), "transposed"),
+            (farthest_grasped, "closest one"),
+            (growing, "exceed 1"),
+            (broken, "raised KeyError"),
+        ],
+    ),
+    (
+        exercises.check_rotation_block,
+        solutions.rotation_block,
+        [
+            (flipped(solutions.rotation_block), "sign is flipped"),
+            (transposed(solutions.rotation_block), "transposed"),
+            (crossing_rows, "rows of R"),
+            (lambda R, r: "abc", "not an array of numbers"),
+        ],
+    ),
+    (
+        exercises.check_stretching_correction,
+        solutions.stretching_correction,
+        [
+            (as_printed_in_the_paper, "misprint"),
+            (flipped(solutions.stretching_correction), "pushes the stretched pair apart"),
+            (lambda *args: 2 * solutions.stretching_correction(*args), "half of v"),
+            (transposed(solutions.stretching_correction), "transposed"),
+        ],
+    ),
+    (
+        exercises.check_null_space_projector,
+        solutions.null_space_projector,
+        [
+            (lambda J: np.linalg.pinv(J) @ J, "I - J+ J"),
+            (lambda J: np.eye(6), "J_p @ N is not zero"),
+            (lambda J: np.eye(3), "6 x 6"),
+        ],
+    ),
+    (
+        exercises.check_coverage_desired,
+        solutions.coverage_desired,
+        [
+            (flipped(solutions.coverage_desired), "target - point"),
+            (lambda p, t, c: solutions.coverage_desired(p, t, 0.0), "covered target"),
+        ],
+    ),
+]
+
+
+@pytest.mark.parametrize("check, solution, wrongs", CHECKS, ids=[c[0].__name__ for c in CHECKS])
+def test_the_teachers_answer_passes_and_typical_mistakes_are_explained(check, solution, wrongs):
+    verdict = check(solution)
+    assert verdict.passed, str(verdict)
+    assert "correct" in str(verdict)
+    for wrong, hint in wrongs:
+        verdict = check(wrong)
+        assert not verdict.passed
+        assert hint in str(verdict), f"{check.__name__} on {wrong}: {verdict}"
