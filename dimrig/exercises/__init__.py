@@ -91,9 +91,11 @@ def check_rigidity(function):
         messages.append("grasped points must have w = 1 (they move rigidly with the gripper)")
     if not messages:
         worst = np.unravel_index(np.argmax(np.abs(result - expected)), expected.shape)
+        point, gripper = worst
+        nearest = D[point, grasped[gripper]].min()
         messages.append(
-            f"w[{worst[0]}, {worst[1]}] is {result[worst]:.4g}, expected "
-            f"{expected[worst]:.4g} (distance {D[worst[0], 0]:.2f} m from node 0)"
+            f"w[{point}, {gripper}] is {result[worst]:.4g}, expected {expected[worst]:.4g}: "
+            f"point {point} is {nearest:.2f} m from the nearest point gripper {gripper} holds"
         )
     return Feedback(exercise, False, messages)
 

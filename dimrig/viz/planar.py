@@ -1,10 +1,7 @@
 """Top-down pictures and animations of a planar rope, with matplotlib."""
 
-import matplotlib
-
-matplotlib.use("Agg")  # no display needed; notebooks show figures inline all the same
-
 import matplotlib.pyplot as plt
+import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Circle
 
@@ -48,30 +45,41 @@ def draw_rope(
     return line, grippers
 
 
-def animate(history, obstacles=(), targets=None, *, every=1, interval=60, title=None):
-    """An HTML animation (matplotlib's JavaScript player) of a History's rope and grippers.
+def animate(
+    points,
+    gripper_poses,
+    *,
+    obstacles=(),
+    targets=None,
+    errors=None,
+    every=1,
+    interval=60,
+    title=None,
+):
+    """An HTML animation (matplotlib's JavaScript player) of a rope and its grippers.
 
-    `every` keeps one frame in that many; the page it returns is self-contained, so a
-    notebook shows it with IPython.display.HTML and it plays in any browser.
+    `points` (T, P, 3) and `gripper_poses` (T, G, 4, 4), as a History holds them; `every`
+    keeps one frame in that many. The page is self-contained: a notebook shows it with
+    IPython.display.HTML and it plays in any browser.
     """
-    frames = range(0, len(history), every)
+    points, gripper_poses = np.asarray(points), np.asarray(gripper_poses)
     fig, ax = plt.subplots(figsize=(5, 4))
-    allpoints = history.points.reshape(-1, 3)
+    everything = points.reshape(-1, 3)
     margin = 0.1
-    ax.set_xlim(allpoints[:, 0].min() - margin, allpoints[:, 0].max() + margin)
-    ax.set_ylim(allpoints[:, 1].min() - margin, allpoints[:, 1].max() + margin)
-    line, grippers = draw_rope(ax, history.points[0], history.gripper_poses[0], obstacles, targets)
+    ax.set_xlim(everything[:, 0].min() - margin, everything[:, 0].max() + margin)
+    ax.set_ylim(everything[:, 1].min() - margin, everything[:, 1].max() + margin)
+    line, grippers = draw_rope(ax, points[0], gripper_poses[0], obstacles, targets)
     caption = ax.set_title(title or "")
 
     def show(t):
-        line.set_data(history.points[t, :, 0], history.points[t, :, 1])
-        grippers.set_data(history.gripper_poses[t, :, 0, 3], history.gripper_poses[t, :, 1, 3])
-        caption.set_text(
-            f"{title + ': ' if title else ''}iteration {t}, rho = {history.errors[t]:.3g}"
-        )
+        line.set_data(points[t, :, 0], points[t, :, 1])
+        grippers.set_data(gripper_poses[t, :, 0, 3], gripper_poses[t, :, 1, 3])
+        text = f"{title}: " if title else ""
+        text += f"frame {t}" + (f", rho = {errors[t]:.3g}" if errors is not None else "")
+        caption.set_text(text)
         return line, grippers, caption
 
-    player = FuncAnimation(fig, show, frames=frames, interval=interval, blit=False)
+    player = FuncAnimation(fig, show, frames=range(0, len(points), every), interval=interval)
     page = player.to_jshtml(default_mode="once")
     plt.close(fig)
     return page
