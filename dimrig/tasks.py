@@ -2,7 +2,8 @@
 
 A task has `targets(points)` -> (T, 3), `desired(points, targets)` -> (P, 3) and
 `error(points, targets)` -> rho. `Coverage` is the task of the rope-winding and
-cloth-spreading experiments (Sections V.A and V.B).
+cloth-spreading experiments (Sections V.A and V.B); `Matching` gives every point a target of
+its own, the simplest task there is (and the shape of the folding task of Section V.C).
 """
 
 import numpy as np
@@ -59,3 +60,34 @@ class Coverage:
     def coverage(self, points, targets):
         """The fraction of targets covered (nearest point within `covered`)."""
         return float(np.mean(self._nearest(points, targets)[2] <= self.covered))
+
+
+class Matching:
+    """Move each point to its own target: desired = T - P, rho = sum_i |t_i - p_i|.
+
+    >>> task = Matching([[1.0, 0.0, 0.0]])
+    >>> task.desired(np.zeros((1, 3)), task.targets(None)).tolist()
+    [[1.0, 0.0, 0.0]]
+    """
+
+    def __init__(self, targets):
+        self.target_points = _checks.points(targets, "targets")
+
+    def targets(self, points):
+        """GetTargets: the fixed targets, one per point."""
+        return self.target_points
+
+    def _check(self, points, targets):
+        points = _checks.points(points)
+        targets = _checks.finite_array(targets, "targets", points.shape)
+        return points, targets
+
+    def desired(self, points, targets):
+        """DesiredDisplacement: T - P."""
+        points, targets = self._check(points, targets)
+        return targets - points
+
+    def error(self, points, targets):
+        """rho: the sum of the distances from each point to its target."""
+        points, targets = self._check(points, targets)
+        return float(np.linalg.norm(targets - points, axis=1).sum())

@@ -56,19 +56,3 @@ class RigidWorld:
         if np.any(qdot[:, others] != 0):
             raise ValueError("qdot moves a twist component this world's gripper cannot")
         self.pose = dimrig.apply_twist(self.pose, qdot[0])
-
-
-class Matching:
-    """Each point has its own target: desired = target - point, rho = sum of the gaps."""
-
-    def __init__(self, targets):
-        self.target_points = np.asarray(targets, float)
-
-    def targets(self, points):
-        return self.target_points
-
-    def desired(self, points, targets):
-        return targets - points
-
-    def error(self, points, targets):
-        return float(np.linalg.norm(targets - points, axis=1).sum())

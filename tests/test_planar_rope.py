@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
-from helpers import Matching
 
 import dimrig
+from dimrig.tasks import Matching
 from dimrig.worlds import PlanarRope, SimulationError
 
 
