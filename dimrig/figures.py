@@ -10,20 +10,66 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class Figure:
     name: str
     caption: str  # the paper's caption, shortened
     needs: str  # what makes it, and which issue builds that
-    make: object = None  # make(out_dir, quick) -> list of written paths, once it exists
+    make: object = None  # make(out_dir, quick) -> (written paths, what ours shows)
+
+
+def make_fig1(out, quick):
+    """Fig. 1 (left) from data: drag the planar rope's end sideways, and tow it lengthwise."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from scipy.optimize import curve_fit
+
+    from .experiments import rigidity_profile
+
+    steps = 4 if quick else 8
+    sideways = rigidity_profile([0.0, 0.01, 0.0, 0.0, 0.0, 0.0], steps)
+    towed = rigidity_profile([-0.01, 0.0, 0.0, 0.0, 0.0, 0.0], steps)
+    (k_fit,), _ = curve_fit(lambda d, k: np.exp(-k * d), sideways[0], sideways[1], p0=[10.0])
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(sideways[0], sideways[1], "o", ms=4, label="end dragged sideways")
+    ax.plot(sideways[0], np.exp(-k_fit * sideways[0]), "-", label=f"exp(-k d), k = {k_fit:.1f} /m")
+    ax.plot(towed[0], towed[1], "s", ms=4, label="end towed along the rope")
+    ax.set_xlabel("geodesic distance from the gripper (m)")
+    ax.set_ylabel("fraction of the gripper's motion")
+    ax.set_ylim(0, 1.1)
+    ax.legend()
+    fig.tight_layout()
+    png, csv = out / "fig1-diminishing-rigidity.png", out / "fig1-diminishing-rigidity.csv"
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    np.savetxt(
+        csv,
+        np.c_[sideways[0], sideways[1], towed[1]],
+        delimiter=",",
+        header="distance_m,fraction_dragged_sideways,fraction_towed",
+        comments="",
+    )
+    far = sideways[1][sideways[0] > 0.5].mean()
+    shows = (
+        f"planar rope (pymunk), {steps} steps of 1 cm: dragged sideways, the motion falls "
+        f"off with distance (fit k = {k_fit:.1f} /m; the paper used 10 /m) down to a plateau "
+        f"of {100 * far:.0f} % (the far rope slides lengthwise); towed, every node follows "
+        f"fully (k ~ 0)"
+    )
+    return [png, csv], shows
 
 
 FIGURES = [
     Figure(
         "fig1",
         "Diminishing rigidity: twine moved from one end",
-        "dimrig.worlds.PlanarRope and chapter 1 ([2 of 6])",
+        "dimrig.experiments.rigidity_profile (chapter 1)",
+        make_fig1,
     ),
     Figure(
         "fig2",
@@ -91,16 +137,17 @@ def _index(made, missing):
         "",
         "Written by `make figures` (`python -m dimrig figures`); do not edit by hand.",
         "",
-        "| figure | the paper's caption | status |",
-        "| --- | --- | --- |",
+        "| figure | the paper's caption | ours | what ours shows |",
+        "| --- | --- | --- | --- |",
     ]
     for figure in FIGURES:
         if figure.name in made:
-            status = ", ".join(f"`{Path(path).name}`" for path in made[figure.name])
+            paths, shows = made[figure.name]
+            status = ", ".join(f"`{Path(path).name}`" for path in paths) + f" | {shows}"
         elif figure.name in missing:
-            status = f"not made yet: needs {figure.needs}"
+            status = f"not made yet | needs {figure.needs}"
         else:
-            status = "not requested in this run"
+            status = "not requested in this run |"
         lines.append(f"| {figure.name} | {figure.caption} | {status} |")
     return "\n".join(lines) + "\n"
 
@@ -118,7 +165,7 @@ def main(argv=None):
             print(f"{figure.name}: not made yet, needs {figure.needs}")
         else:
             made[figure.name] = figure.make(out, args.quick)
-            print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name])}")
+            print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name][0])}")
     (out / "README.md").write_text(_index(made, missing))
     print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
     return 0

@@ -3,6 +3,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from dimrig import notebook
 from dimrig.figures import FIGURES, main
 
@@ -42,3 +44,14 @@ def test_committed_notebooks_hold_no_outputs():
                 assert not cell.get("outputs") and not cell.get("execution_count"), (
                     f"{path.name} holds outputs: clear them before committing"
                 )
+
+
+def test_fig1_is_made_from_the_planar_rope(tmp_path):
+    assert main(["--out", str(tmp_path), "--only", "fig1", "--quick"]) == 0
+    assert (tmp_path / "fig1-diminishing-rigidity.png").stat().st_size > 10_000
+    data = np.loadtxt(tmp_path / "fig1-diminishing-rigidity.csv", delimiter=",", skiprows=1)
+    distance, sideways, towed = data.T
+    assert np.all(np.diff(distance) > 0)
+    assert sideways[0] == 1.0 and sideways[-1] < 0.5  # diminishing when dragged sideways
+    assert np.all(towed > 0.9)  # towed lengthwise, the rope moves as one piece
+    assert "fig1-diminishing-rigidity.png" in (tmp_path / "README.md").read_text()

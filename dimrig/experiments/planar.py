@@ -58,3 +58,23 @@ def planar_winding(
         dofs=world.dofs,
     )
     return run(world, task, controller, iterations, noise=noise, seed=seed)
+
+
+def rigidity_profile(twist, steps, **world_options):
+    """Drag a PlanarRope's held node by `steps` repeats of `twist` and measure, per node, the
+    fraction of the gripper's motion it followed (Fig. 1, left; chapter 1).
+
+    Returns (distance, fraction, frames, poses): the geodesic distance of each node from the
+    held node, |dp_i| / |dp_gripper|, and the (steps + 1, P, 3) points and (steps + 1, G, 4, 4)
+    gripper poses along the way.
+    """
+    world = PlanarRope(**world_options)
+    D = geodesic_distances(world.rest_points, world.edges)
+    frames, poses = [world.sense_points()], [world.gripper_poses()]
+    for _ in range(steps):
+        world.move_grippers(np.atleast_2d(twist))
+        frames.append(world.sense_points())
+        poses.append(world.gripper_poses())
+    moved = np.linalg.norm(frames[-1] - frames[0], axis=1)
+    held = world.grasped[0][0]
+    return D[held], moved / moved[held], np.array(frames), np.array(poses)
