@@ -11,10 +11,19 @@ def avoid_obstacle(qdot_g, gripper_pose, p_gripper, p_obstacle, beta, *, dofs=No
     """Eq. 13: gripper g's twist, blended with a repulsion from its nearest obstacle.
 
     With J_p the point Jacobian of p_gripper (the gripper's point nearest to the obstacle)
-    and xdot = (p_gripper - p_obstacle) / d the unit push away (Algorithm 2), Eq. 11 is
-    J_p+ xdot + (I - J_p+ J_p) qdot_g: the repulsion, plus what is left of the task's
-    motion once every part that would move p_gripper is projected out. Eq. 13 blends it
-    with the task's own qdot_g by gamma = exp(-beta d) (Eq. 12): 0 far away, 1 in contact.
+    and xdot a push away from the obstacle along (p_gripper - p_obstacle) / d (Algorithm 2),
+    Eq. 11 is J_p+ xdot + (I - J_p+ J_p) qdot_g: the repulsion, plus what is left of the
+    task's motion once every part that would move p_gripper is projected out. Eq. 13 blends
+    it with the task's own qdot_g by gamma = exp(-beta d) (Eq. 12): 0 far away, 1 in contact.
+
+    Ambiguity: Algorithm 2 makes xdot a unit vector, in whatever units the lengths are, and
+    the task's qdot_g is as long as the desired displacement makes it (a coverage task sums
+    hundreds of target vectors, metres long). Blended as printed, a unit push is then
+    negligible and the gripper walks into the obstacle. Here xdot is as long as the speed
+    |J_p qdot_g| that the task's command gives p_gripper, so the two terms of Eq. 13 are of
+    one size whatever the units: heading straight at an obstacle, the gripper stops
+    approaching where gamma = 1/2, at d = ln 2 / beta (the step clamp comes after, as in
+    Algorithm 3).
 
     `dofs` names the twist components the gripper can move; the projection is done in
     that subspace and the others stay zero. At d = 0 the direction away is undefined: the
@@ -39,8 +48,9 @@ def _avoid_obstacle(qdot_g, T, p_gripper, p_obstacle, beta, dofs):
     """Eqs. 11-13 on the `dofs` components of one gripper's twist."""
     away = p_gripper - p_obstacle
     distance = np.linalg.norm(away)
-    push = away / distance if distance > 0 else np.zeros(3)
     J_p = _point_jacobian(T, p_gripper)[:, dofs]
+    speed = np.linalg.norm(J_p @ qdot_g)
+    push = away * (speed / distance) if distance > 0 else np.zeros(3)
     # Eq. 11 rearranged: J+ x + (I - J+ J) q = q + J+ (x - J q), one solve instead of two.
     avoiding = qdot_g + _apply_pseudo_inverse(J_p, push - J_p @ qdot_g)
     gamma = np.exp(-beta * distance)

@@ -123,6 +123,8 @@ def controller_step(
         J_p = J_p[:, dofs]
         J_p_inverse = np.linalg.pinv(J_p)
         q_g = qdot[[6 * g + n for n in dofs]]
+        # The push is as long as the speed the task gives p_g (see dimrig.avoid_obstacle).
+        xdot = xdot * np.linalg.norm(J_p @ q_g)
         q_g = (
             gamma * (J_p_inverse @ xdot + (np.eye(len(dofs)) - J_p_inverse @ J_p) @ q_g)
             + (1 - gamma) * q_g

@@ -25,8 +25,10 @@ def test_near_contact_the_command_does_not_move_the_closest_point_toward_the_obs
     qdot = rng.normal(size=6)
     qdot[:3] -= 5 * away  # the task pushes the gripper into the obstacle
     blended = dimrig.avoid_obstacle(qdot, pose, p_gripper, p_obstacle, beta=1e-3)  # gamma ~ 1
-    velocity = dimrig.point_jacobian(pose, p_gripper) @ blended
-    assert velocity @ away > 0.99
+    J_p = dimrig.point_jacobian(pose, p_gripper)
+    velocity = J_p @ blended
+    # away from the obstacle, as fast as the task would have moved the point
+    np.testing.assert_allclose(velocity, np.linalg.norm(J_p @ qdot) * away, atol=1e-3)
     # and the gripper really moves away: its closest point after a small step, as clamped
     step = dimrig.clamp_step(blended, 1e-3)
     moved = dimrig.apply_twist(pose, step)

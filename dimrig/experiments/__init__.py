@@ -1,5 +1,12 @@
 """The paper's experiments, one function each, lengths in metres."""
 
 from .planar import planar_winding, rigidity_profile, winding_targets
+from .rope import cylinder_targets, rope_winding
 
-__all__ = ["planar_winding", "rigidity_profile", "winding_targets"]
+__all__ = [
+    "cylinder_targets",
+    "planar_winding",
+    "rigidity_profile",
+    "rope_winding",
+    "winding_targets",
+]

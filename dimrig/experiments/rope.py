@@ -1,0 +1,67 @@
+"""Winding a rope around a cylinder: Section V.A and Figs. 2-4, in pybullet."""
+
+import numpy as np
+
+from .. import Controller, geodesic_distances, run
+from ..notebook import choose
+from ..tasks import Coverage
+from ..worlds import BulletRope
+
+CYLINDER_HEIGHT = 0.3
+ROPE_RADIUS = 0.01
+
+
+def cylinder_targets(
+    center=(0.0, 0.25),
+    radius=0.15,
+    height=CYLINDER_HEIGHT,
+    step=0.3,
+    levels=30,
+    rope_radius=ROPE_RADIUS,
+):
+    """The cylinder's side (no caps) sampled every `step` radians around and at `levels`
+    heights, at the radius plus half the rope's radius (Section V.A; NOTES)."""
+    angles = np.arange(0.0, 2 * np.pi, step)
+    heights = (np.arange(levels) + 0.5) * height / levels
+    a, h = np.meshgrid(angles, heights)
+    r = radius + rope_radius / 2
+    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
+
+
+def rope_winding(
+    *,
+    k=10.0,
+    noise=0.0,
+    iterations=None,
+    seed=0,
+    cylinder_radius=0.15,
+    cylinder_center=(0.0, 0.25),
+    quick=False,
+    lam=0.005,
+    beta=200.0,
+    alpha=0.003,
+    covered=0.01,
+):
+    """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside it.
+
+    The paper's parameters converted to metres: lambda 0.1 -> 0.005 m, beta 10 -> 200 /m,
+    k per metre (its 0.5 -> 10 /m); translation only (Section V.A); steps of at most 3 mm, so
+    that alpha * beta < 1: the last approach to an obstacle then shrinks geometrically
+    instead of stepping through it.
+    500 iterations, 40 when `quick` or in test mode. Returns the run's History.
+    """
+    if iterations is None:
+        iterations = 40 if quick else choose(500, 40)
+    cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
+    task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
+    with BulletRope(cylinder=cylinder, seed=seed) as world:
+        controller = Controller(
+            geodesic_distances(world.rest_points, world.edges),
+            world.grasped,
+            k=k,
+            lam=lam,
+            beta=beta,
+            alpha=alpha,
+            rotation=False,
+        )
+        return run(world, task, controller, iterations, noise=noise, seed=seed)

@@ -1,0 +1,312 @@
+"""Worlds in pybullet (chapters 6-9): the paper's own simulator, used as a black box.
+
+Each world owns one pybullet physics client in DIRECT mode (no window; `gui=True` opens one
+for local use), so that many worlds can live and die in one process. Grippers are small
+static spheres moved kinematically, one sub-step at a time, toward the commanded pose; they
+hold the object through constraints (a pinch grasp), and collide with nothing: keeping them
+off obstacles is the controller's job, and their distance to each obstacle comes from
+Bullet's own collision detector (getClosestPoints), as in the paper.
+"""
+
+import numpy as np
+import pybullet as p
+
+from .. import _checks
+from ..kinematics import apply_twist
+from .planar import SimulationError
+
+ALL_DOFS = (0, 1, 2, 3, 4, 5)
+
+
+def _quaternion(R):
+    """pybullet's (x, y, z, w) quaternion of a rotation matrix."""
+    w = np.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
+    x = np.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0
+    y = np.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0
+    z = np.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0
+    x = np.copysign(x, R[2, 1] - R[1, 2])
+    y = np.copysign(y, R[0, 2] - R[2, 0])
+    z = np.copysign(z, R[1, 0] - R[0, 1])
+    return [x, y, z, w]
+
+
+def _pose(position, quaternion):
+    pose = np.eye(4)
+    pose[:3, :3] = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
+    pose[:3, 3] = position
+    return pose
+
+
+class BulletWorld:
+    """What every pybullet world shares: the client, the table, obstacles and grippers."""
+
+    dofs = ALL_DOFS
+
+    def __init__(
+        self,
+        *,
+        gui=False,
+        dt=1.0 / 240.0,
+        steps_per_command=4,
+        settle_steps=6,
+        gripper_radius=0.005,
+        solver_iterations=50,
+    ):
+        self.dt = _checks.positive(dt, "dt")
+        self.steps_per_command = _checks.count(steps_per_command, "steps_per_command")
+        self.settle_steps = int(_checks.nonnegative(settle_steps, "settle_steps"))
+        self.gripper_radius = _checks.positive(gripper_radius, "gripper_radius")
+        solver_iterations = _checks.count(solver_iterations, "solver_iterations")
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        self._grippers = []  # pybullet body ids
+        self.grasped = []
+        self.obstacles = []  # pybullet body ids: the table first
+        self._call(p.setGravity, 0.0, 0.0, -9.81)
+        self._call(p.setTimeStep, self.dt)
+        # Enough solver iterations for the grasp pins to hold the rope without lag.
+        self._call(p.setPhysicsEngineParameter, numSolverIterations=solver_iterations)
+        plane = self._call(p.createCollisionShape, p.GEOM_PLANE)
+        self.table = self._call(p.createMultiBody, 0, plane)
+        self._call(p.changeDynamics, self.table, -1, lateralFriction=0.5)
+        self.obstacles.append(self.table)
+
+    def _call(self, function, *args, **kwargs):
+        return function(*args, **kwargs, physicsClientId=self.client)
+
+    # -- life cycle ---------------------------------------------------------------------------
+
+    def close(self):
+        """Disconnect the physics client; the world cannot be used after this."""
+        if self.client is not None and p.isConnected(self.client):
+            p.disconnect(self.client)
+        self.client = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # the interpreter may be shutting down
+            pass
+
+    # -- obstacles and grippers ---------------------------------------------------------------
+
+    def add_cylinder(self, x, y, radius, height):
+        """A static upright cylinder standing on the table."""
+        shape = self._call(p.createCollisionShape, p.GEOM_CYLINDER, radius=radius, height=height)
+        body = self._call(p.createMultiBody, 0, shape, basePosition=[x, y, height / 2])
+        self._call(p.changeDynamics, body, -1, lateralFriction=0.3)
+        self.obstacles.append(body)
+        return body
+
+    def _add_gripper(self, position):
+        shape = self._call(p.createCollisionShape, p.GEOM_SPHERE, radius=self.gripper_radius)
+        body = self._call(p.createMultiBody, 0, shape, basePosition=list(position))
+        self._call(p.setCollisionFilterGroupMask, body, -1, 0, 0)  # collides with nothing
+        self._grippers.append(body)
+        self.grasped.append(np.zeros(0, dtype=np.intp))
+        return len(self._grippers) - 1
+
+    def gripper_poses(self):
+        """(G, 4, 4) world-from-gripper transforms."""
+        return np.stack(
+            [_pose(*self._call(p.getBasePositionAndOrientation, body)) for body in self._grippers]
+        )
+
+    def closest(self, g):
+        """(p_gripper, p_obstacle) for gripper g's nearest obstacle, from getClosestPoints."""
+        best = None
+        for obstacle in self.obstacles:
+            for contact in self._call(p.getClosestPoints, self._grippers[g], obstacle, 100.0):
+                if best is None or contact[8] < best[8]:
+                    best = contact
+        if best is None:
+            return None
+        return np.array(best[5]), np.array(best[6])
+
+    def move_grippers(self, qdot):
+        """Apply (G, 6) twists, moving the grippers in `steps_per_command` sub-steps, then let
+        the object settle for `settle_steps` (quasi-static)."""
+        qdot = _checks.finite_array(qdot, "qdot", (len(self._grippers), 6))
+        others = np.setdiff1d(np.arange(6), self.dofs)
+        if np.any(qdot[:, others] != 0):
+            raise ValueError(f"qdot: this world's grippers move in components {self.dofs} only")
+        start = self.gripper_poses()
+        for step in range(1, self.steps_per_command + 1):
+            for body, pose, twist in zip(self._grippers, start, qdot, strict=True):
+                target = apply_twist(pose, twist * step / self.steps_per_command)
+                self._call(
+                    p.resetBasePositionAndOrientation,
+                    body,
+                    list(target[:3, 3]),
+                    _quaternion(target[:3, :3]),
+                )
+            self._call(p.stepSimulation)
+        for _ in range(self.settle_steps):
+            self._call(p.stepSimulation)
+        self._check_sane()
+
+    def _check_sane(self):
+        points = self.sense_points()
+        if not np.all(np.isfinite(points)) or np.abs(points).max() > 100.0:
+            raise SimulationError(
+                f"{type(self).__name__} blew up (a point is NaN or over 100 m away): lower dt, "
+                f"the step alpha or the stiffness"
+            )
+
+
+class BulletRope(BulletWorld):
+    """The paper's rope: `n` capsules of radius `radius` joined end to end by springy
+    point-to-point constraints, `length` metres long, lying on a table along +x from the
+    origin. `grasp` holds the capsule indices held, one gripper each; `cylinder` is an
+    optional (x, y, radius, height) obstacle. Defaults from NOTES: 1.25 m, 50 capsules of
+    1 cm radius.
+
+    >>> with BulletRope(n=10, length=0.25) as rope:
+    ...     rope.sense_points().shape, rope.gripper_poses().shape
+    ((10, 3), (1, 4, 4))
+    """
+
+    def __init__(
+        self,
+        n=50,
+        length=1.25,
+        radius=0.01,
+        grasp=(0,),
+        cylinder=None,
+        seed=0,
+        *,
+        mass=0.01,
+        friction=0.5,
+        damping=0.5,
+        joint_force=50.0,
+        **options,
+    ):
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+            raise ValueError(f"n must be an integer >= 2, got {n!r}")
+        self.n = int(n)
+        self.length = _checks.positive(length, "length")
+        self.radius = _checks.positive(radius, "radius")
+        self.segment = self.length / self.n
+        if self.segment <= 2 * self.radius:
+            raise ValueError(
+                f"radius must be below half a segment ({self.segment / 2:.4f} m) "
+                f"for {n} capsules over {length} m, got {radius}"
+            )
+        mass = _checks.positive(mass, "mass")
+        friction = _checks.nonnegative(friction, "friction")
+        damping = _checks.nonnegative(damping, "damping")
+        joint_force = _checks.positive(joint_force, "joint_force")
+        grasp = [int(i) for i in np.atleast_1d(np.asarray(grasp))]
+        if not grasp or min(grasp) < 0 or max(grasp) >= self.n:
+            raise ValueError(f"grasp must hold capsule indices in [0, {self.n}), got {grasp}")
+        if cylinder is not None:
+            cylinder = _checks.finite_array(cylinder, "cylinder", (4,))
+            if np.any(cylinder[2:] <= 0):
+                raise ValueError("cylinder must be (x, y, radius, height) with radius, height > 0")
+        super().__init__(**options)
+        self.seed = seed  # the rope is laid straight: the seed is kept for the interface
+
+        x = self.segment * (np.arange(self.n) + 0.5)
+        self.rest_points = np.c_[x, np.zeros(self.n), np.full(self.n, self.radius)]
+        self.edges = np.c_[np.arange(self.n - 1), np.arange(1, self.n)]
+        shape = self._call(
+            p.createCollisionShape,
+            p.GEOM_CAPSULE,
+            radius=self.radius,
+            height=self.segment - 2 * self.radius,
+        )
+        along_x = p.getQuaternionFromEuler([0.0, np.pi / 2, 0.0])  # capsule axis z -> x
+        self.capsules = []
+        for position in self.rest_points:
+            body = self._call(
+                p.createMultiBody, mass, shape, basePosition=list(position), baseOrientation=along_x
+            )
+            self._call(
+                p.changeDynamics,
+                body,
+                -1,
+                lateralFriction=friction,
+                linearDamping=damping,
+                angularDamping=damping,
+            )
+            self.capsules.append(body)
+        half = self.segment / 2
+        for a, b in zip(self.capsules[:-1], self.capsules[1:], strict=True):
+            joint = self._call(
+                p.createConstraint,
+                a,
+                -1,
+                b,
+                -1,
+                p.JOINT_POINT2POINT,
+                [0, 0, 0],
+                [0, 0, half],
+                [0, 0, -half],
+            )
+            self._call(p.changeConstraint, joint, maxForce=joint_force)
+            self._call(p.setCollisionFilterPair, a, b, -1, -1, 0)
+        if cylinder is not None:
+            self.add_cylinder(*cylinder)
+        self._pins = {}
+        for i in grasp:
+            self.grasp(len(self._grippers), [i])
+
+    def sense_points(self):
+        """(n, 3) capsule centres."""
+        return np.array(
+            [self._call(p.getBasePositionAndOrientation, body)[0] for body in self.capsules]
+        )
+
+    def grasp(self, g, indices):
+        """Gripper g (a new one when g == G) pins the capsules `indices` where they are."""
+        indices = np.atleast_1d(np.asarray(indices))
+        if (
+            indices.size == 0
+            or not np.issubdtype(indices.dtype, np.integer)
+            or indices.min() < 0
+            or indices.max() >= self.n
+        ):
+            raise ValueError(f"indices must be capsule indices in [0, {self.n}), got {indices!r}")
+        if not 0 <= g <= len(self._grippers):
+            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
+        if g == len(self._grippers):
+            self._add_gripper(self.sense_points()[indices].mean(axis=0))
+        self.release(g)
+        gripper = self._grippers[g]
+        g_position, g_orientation = self._call(p.getBasePositionAndOrientation, gripper)
+        inverse = p.invertTransform(g_position, g_orientation)
+        pins = []
+        for i in indices:
+            c_position, c_orientation = self._call(
+                p.getBasePositionAndOrientation, self.capsules[int(i)]
+            )
+            offset, turn = p.multiplyTransforms(*inverse, c_position, c_orientation)
+            pin = self._call(
+                p.createConstraint,
+                gripper,
+                -1,
+                self.capsules[int(i)],
+                -1,
+                p.JOINT_FIXED,
+                [0, 0, 0],
+                offset,
+                [0, 0, 0],
+                turn,
+            )
+            self._call(p.changeConstraint, pin, maxForce=1000.0)
+            pins.append(pin)
+        self._pins[g] = pins
+        self.grasped[g] = indices.astype(np.intp)
+
+    def release(self, g):
+        """Gripper g lets go of what it holds."""
+        if not 0 <= g < len(self._grippers):
+            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
+        for pin in self._pins.pop(g, []):
+            self._call(p.removeConstraint, pin)
+        self.grasped[g] = np.zeros(0, dtype=np.intp)
