@@ -1,4 +1,5 @@
-"""Seeing what the worlds do: matplotlib for the planar chapters (meshcat comes with 3D)."""
+"""Seeing what the worlds do: matplotlib for the planar chapters and the paper's figures,
+meshcat for live 3D views and replays (dimrig.viz.scene)."""
 
 from .planar import animate, draw_rope
 

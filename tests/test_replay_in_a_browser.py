@@ -1,0 +1,76 @@
+"""A replay opens in a real headless browser, draws the scene, and moves."""
+
+import os
+import shutil
+import subprocess
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+from dimrig.experiments import cylinder_targets, rope_winding
+from dimrig.viz.scene import MeshcatView, save_replay
+
+CHROMIUM = shutil.which("chromium")
+needs_chromium = pytest.mark.skipif(
+    CHROMIUM is None and not os.environ.get("CI"),
+    reason="Debian's chromium is not installed (.ci/run installs it)",
+)
+
+
+def screenshot(page, path, milliseconds, profile):
+    subprocess.run(
+        [
+            CHROMIUM or "chromium",
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--use-gl=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={profile}",
+            "--window-size=640,480",
+            f"--virtual-time-budget={milliseconds}",
+            f"--screenshot={path}",
+            f"file://{page}",
+        ],
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
+    return matplotlib.image.imread(path)[:, :, :3]
+
+
+def meshcat_servers():
+    found = subprocess.run(["pgrep", "-f", "meshcat.servers"], capture_output=True, text=True)
+    return found.stdout.split()
+
+
+@needs_chromium
+def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
+    history = rope_winding(iterations=30)
+    page = save_replay(
+        tmp_path / "replay.html",
+        history,
+        cylinders=[(0.0, 0.25, 0.15, 0.3)],
+        table=((-0.5, -0.5), (1.5, 0.7)),
+        targets=cylinder_targets(),
+    )
+    assert not meshcat_servers(), "the meshcat server was left running"
+    early = screenshot(page, tmp_path / "early.png", 200, tmp_path / "profile-early")
+    late = screenshot(page, tmp_path / "late.png", 3000, tmp_path / "profile-late")
+    assert early.std() > 0.05  # not a blank page
+    green = (late[:, :, 1] > late[:, :, 0] + 0.1) & (late[:, :, 1] > late[:, :, 2] + 0.1)
+    assert green.sum() > 20, "the rope is not drawn"
+    moved = np.abs(early - late).sum(axis=2) > 0.1
+    assert moved.sum() > 50, "the replay does not change over time"
+
+
+def test_the_live_view_runs_without_a_browser_and_leaves_no_server():
+    with MeshcatView(5, 1, cylinders=[(0.0, 0.25, 0.15, 0.3)], targets=cylinder_targets()) as view:
+        assert view.url().startswith("http://127.0.0.1:")
+        view.update(np.zeros((5, 3)), np.eye(4)[None])
+    assert not meshcat_servers()
