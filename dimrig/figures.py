@@ -64,6 +64,116 @@ def make_fig1(out, quick):
     return [png, csv], shows
 
 
+CYLINDER = (0.0, 0.25, 0.15, 0.3)  # the rope experiment's cylinder: x, y, radius, height
+_runs = {}
+
+
+def _winding(k, noise, quick):
+    """rope_winding runs, kept for the other figures of the same invocation."""
+    from .experiments import rope_winding
+
+    key = (float(k), float(noise), bool(quick))
+    if key not in _runs:
+        _runs[key] = rope_winding(k=k, noise=noise, quick=quick)
+    return _runs[key]
+
+
+def _halfway(errors, floor):
+    """The first iteration at which rho is halfway from its start down to `floor`."""
+    reached = np.flatnonzero(errors <= 0.5 * (errors[0] + floor))
+    return int(reached[0]) if len(reached) else None
+
+
+def _curves(out, name, runs, label, xlabel="iteration"):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    shades = np.linspace(0.3, 1.0, len(runs))
+    for shade, (value, history) in zip(shades, runs.items(), strict=True):
+        ax.plot(history.errors, color=plt.cm.Greys(shade), label=label(value))
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("rho (m)")
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    png, data = out / f"{name}.png", out / f"{name}.npz"
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+    np.savez_compressed(
+        data, values=np.array(list(runs)), errors=np.stack([h.errors for h in runs.values()])
+    )
+    return png, data
+
+
+def make_fig2(out, quick):
+    """Fig. 2: snapshots of the rope winding around the cylinder, and a replay page."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .experiments import cylinder_targets
+    from .viz.scene import save_replay
+    from .viz.snapshots import snapshot_strip
+
+    history = _winding(10.0, 0.0, quick)
+    T = len(history)
+    frames = [0, T // 8, T // 4, T // 2, T - 1]
+    fig = snapshot_strip(history, frames, cylinders=[CYLINDER], targets=cylinder_targets())
+    png = out / "fig2-rope-winding.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    replay = save_replay(
+        out / "fig2-rope-winding-replay.html",
+        history,
+        every=2,
+        cylinders=[CYLINDER],
+        table=((-0.5, -0.5), (1.5, 0.7)),
+        targets=cylinder_targets(),
+    )
+    shows = (
+        f"pybullet rope, k = 10 /m, {T} iterations: rho from {history.errors[0]:.0f} to "
+        f"{history.errors[-1]:.0f} m, {100 * history.coverage[-1]:.0f} % of the targets "
+        f"covered, closest gripper approach {1000 * history.clearance.min():.1f} mm"
+    )
+    return [png, replay], shows
+
+
+def make_fig3(out, quick):
+    """Fig. 3: rho against iteration for k from 4 to 40 per metre (0.2 to 2.0 per unit)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ks = [4.0, 20.0, 40.0] if quick else [4.0 * i for i in range(1, 11)]
+    runs = {k: _winding(k, 0.0, quick) for k in ks}
+    png, data = _curves(out, "fig3-rope-winding-k", runs, lambda k: f"k = {k:.0f} /m")
+    floor = min(h.errors.min() for h in runs.values())
+    T = len(runs[ks[0]])
+    when = {}
+    for k, history in runs.items():
+        n = _halfway(history.errors, floor)
+        when[k] = f"after {n} iterations" if n is not None else f"not within {T} iterations"
+    shows = (
+        f"k = {ks[0]:.0f} /m reaches half of the best drop in rho {when[ks[0]]}, "
+        f"k = {ks[-1]:.0f} /m {when[ks[-1]]}; final rho "
+        f"{runs[ks[0]].errors[-1]:.0f} and {runs[ks[-1]].errors[-1]:.0f} m"
+    )
+    return [png, data], shows
+
+
+def make_fig4(out, quick):
+    """Fig. 4: rho against iteration for several levels of sensor noise, k = 10 per metre."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    sigmas = [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
+    runs = {sigma: _winding(10.0, sigma, quick) for sigma in sigmas}
+    png, data = _curves(
+        out, "fig4-rope-winding-noise", runs, lambda sigma: f"sigma = {1000 * sigma:.0f} mm"
+    )
+    finals = ", ".join(f"{1000 * sigma:.0f} mm: {h.errors[-1]:.0f} m" for sigma, h in runs.items())
+    return [png, data], f"final rho by noise level: {finals}"
+
+
 FIGURES = [
     Figure(
         "fig1",
@@ -74,17 +184,20 @@ FIGURES = [
     Figure(
         "fig2",
         "Snapshots of the rope winding around a cylinder",
-        "dimrig.worlds.BulletRope and experiments.rope_winding ([3 of 6])",
+        "dimrig.experiments.rope_winding (chapter 6)",
+        make_fig2,
     ),
     Figure(
         "fig3",
         "Rope winding: rho against iteration for k from 0.2 to 2.0 per unit",
-        "experiments.rope_winding ([3 of 6])",
+        "dimrig.experiments.rope_winding (chapter 6)",
+        make_fig3,
     ),
     Figure(
         "fig4",
         "Rope winding: rho against iteration for several noise levels",
-        "experiments.rope_winding ([3 of 6])",
+        "dimrig.experiments.rope_winding (chapter 6)",
+        make_fig4,
     ),
     Figure(
         "fig5",

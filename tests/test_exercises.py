@@ -92,6 +92,14 @@ CHECKS = [
             (lambda p, t, c: solutions.coverage_desired(p, t, 0.0), "covered target"),
         ],
     ),
+    (
+        exercises.check_cylinder_targets,
+        solutions.cylinder_targets,
+        [
+            (lambda c, r, h: solutions.cylinder_targets(c, r - 0.005, h), "surface itself"),
+            (lambda c, r, h: solutions.cylinder_targets(c, r, h)[:300], "expected 630"),
+        ],
+    ),
 ]
 
 

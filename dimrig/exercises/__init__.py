@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import geodesic_distances, point_jacobian, rigidity, stretching_correction
+from ..experiments.rope import cylinder_targets
 from ..kinematics import pose_from
 from ..tasks import Coverage
 
@@ -251,3 +252,47 @@ def check_coverage_desired(function):
             "point 2 is nearest to two targets: its displacement is the sum of both vectors"
         )
     return Feedback(exercise, False, messages or [f"expected {expected.tolist()}"])
+
+
+def check_cylinder_targets(function):
+    """Chapter 6: `function(center, radius, height)` -> the targets of Section V.A.
+
+    The side of the cylinder (no caps) every 0.3 rad around and at 30 heights, at the radius
+    plus half the rope's radius (1 cm), as `dimrig.experiments.cylinder_targets` makes them.
+    """
+    exercise = "cylinder targets (Section V.A)"
+    center, radius, height = (0.1, 0.2), 0.15, 0.3
+    expected = cylinder_targets(center, radius, height)
+    result, failure = _call(exercise, function, center, radius, height)
+    if failure is not None:
+        return failure
+    if result.ndim != 2 or result.shape[1] != 3:
+        return Feedback(
+            exercise, False, [f"return one row (x, y, z) per target, got shape {result.shape}"]
+        )
+    if result.shape == expected.shape and np.allclose(
+        np.sort(result, axis=0), np.sort(expected, axis=0), atol=1e-9
+    ):
+        return Feedback(
+            exercise, True, [f"{len(expected)} targets on the side, just outside the surface"]
+        )
+    messages = []
+    if len(result) != len(expected):
+        messages.append(
+            f"{len(result)} targets, expected {len(expected)}: 21 angles "
+            f"(0 to 2 pi in steps of 0.3 rad) times 30 heights"
+        )
+    rim = np.hypot(result[:, 0] - center[0], result[:, 1] - center[1])
+    if np.allclose(rim, radius, atol=1e-6):
+        messages.append(
+            "the targets lie on the surface itself: put them half a rope radius "
+            "(5 mm) outside, where the rope's centre line can be"
+        )
+    if np.any(result[:, 2] <= 0) or np.any(result[:, 2] >= height):
+        messages.append(
+            "some targets are at z = 0 or z = height: the caps and their rims are "
+            "not part of the task; use heights (j + 0.5) * height / 30"
+        )
+    if not messages:
+        messages.append("the targets are not where expected; compare with a plot of yours")
+    return Feedback(exercise, False, messages)

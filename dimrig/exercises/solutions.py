@@ -39,3 +39,13 @@ def coverage_desired(points, targets, covered):
         if distances[nearest] > covered:
             desired[nearest] += target - points[nearest]
     return desired
+
+
+def cylinder_targets(center, radius, height):
+    targets = []
+    for j in range(30):
+        for angle in np.arange(0.0, 2 * np.pi, 0.3):
+            r = radius + 0.005
+            z = (j + 0.5) * height / 30
+            targets.append([center[0] + r * np.cos(angle), center[1] + r * np.sin(angle), z])
+    return np.array(targets)

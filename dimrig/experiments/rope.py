@@ -42,19 +42,23 @@ def rope_winding(
     alpha=0.003,
     covered=0.01,
 ):
-    """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside it.
+    """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside its middle.
+
+    The rope lies along x, centred on x = 0, held at its end x = -0.625 m; the cylinder
+    stands at `cylinder_center`, beside the middle of the rope, so that the points the
+    targets pull on first are far from the gripper, as Section V.A describes.
 
     The paper's parameters converted to metres: lambda 0.1 -> 0.005 m, beta 10 -> 200 /m,
     k per metre (its 0.5 -> 10 /m); translation only (Section V.A); steps of at most 3 mm, so
     that alpha * beta < 1: the last approach to an obstacle then shrinks geometrically
     instead of stepping through it.
-    500 iterations, 40 when `quick` or in test mode. Returns the run's History.
+    800 iterations, 40 when `quick` or in test mode. Returns the run's History.
     """
     if iterations is None:
-        iterations = 40 if quick else choose(500, 40)
+        iterations = 40 if quick else choose(800, 40)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
-    with BulletRope(cylinder=cylinder, seed=seed) as world:
+    with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0)) as world:
         controller = Controller(
             geodesic_distances(world.rest_points, world.edges),
             world.grasped,

@@ -161,8 +161,8 @@ class BulletWorld:
 
 class BulletRope(BulletWorld):
     """The paper's rope: `n` capsules of radius `radius` joined end to end by springy
-    point-to-point constraints, `length` metres long, lying on a table along +x from the
-    origin. `grasp` holds the capsule indices held, one gripper each; `cylinder` is an
+    point-to-point constraints, `length` metres long, lying on a table along +x from
+    `start` (x, y). `grasp` holds the capsule indices held, one gripper each; `cylinder` is an
     optional (x, y, radius, height) obstacle. Defaults from NOTES: 1.25 m, 50 capsules of
     1 cm radius.
 
@@ -180,6 +180,7 @@ class BulletRope(BulletWorld):
         cylinder=None,
         seed=0,
         *,
+        start=(0.0, 0.0),
         mass=0.01,
         friction=0.5,
         damping=0.5,
@@ -204,6 +205,7 @@ class BulletRope(BulletWorld):
         grasp = [int(i) for i in np.atleast_1d(np.asarray(grasp))]
         if not grasp or min(grasp) < 0 or max(grasp) >= self.n:
             raise ValueError(f"grasp must hold capsule indices in [0, {self.n}), got {grasp}")
+        start = _checks.finite_array(start, "start", (2,))
         if cylinder is not None:
             cylinder = _checks.finite_array(cylinder, "cylinder", (4,))
             if np.any(cylinder[2:] <= 0):
@@ -211,8 +213,8 @@ class BulletRope(BulletWorld):
         super().__init__(**options)
         self.seed = seed  # the rope is laid straight: the seed is kept for the interface
 
-        x = self.segment * (np.arange(self.n) + 0.5)
-        self.rest_points = np.c_[x, np.zeros(self.n), np.full(self.n, self.radius)]
+        x = start[0] + self.segment * (np.arange(self.n) + 0.5)
+        self.rest_points = np.c_[x, np.full(self.n, start[1]), np.full(self.n, self.radius)]
         self.edges = np.c_[np.arange(self.n - 1), np.arange(1, self.n)]
         shape = self._call(
             p.createCollisionShape,
