@@ -111,7 +111,7 @@ def make_fig2(out, quick):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .experiments import cylinder_targets
+    from .experiments import cylinder_clearance, cylinder_targets
     from .viz.scene import save_replay
     from .viz.snapshots import snapshot_strip
 
@@ -133,7 +133,8 @@ def make_fig2(out, quick):
     shows = (
         f"pybullet rope, k = 10 /m, {T} iterations: rho from {history.errors[0]:.0f} to "
         f"{history.errors[-1]:.0f} m, {100 * history.coverage[-1]:.0f} % of the targets "
-        f"covered, closest gripper approach {1000 * history.clearance.min():.1f} mm"
+        f"covered, the gripper at least {1000 * cylinder_clearance(history).min():.1f} mm from "
+        f"the cylinder"
     )
     return [png, replay], shows
 

@@ -109,3 +109,12 @@ def test_fifty_worlds_in_a_row_leave_nothing_behind():
 def test_bad_constructor_arguments_raise(kwargs, message):
     with pytest.raises(ValueError, match=message):
         BulletRope(**kwargs)
+
+
+def test_a_half_turn_of_the_gripper_is_kept_exactly():
+    axis = np.array([1.0, -1.0, 0.0]) / np.sqrt(2)
+    with BulletRope(n=10, length=0.25) as world:
+        start = world.gripper_poses()[0]
+        world.move_grippers([np.r_[0.0, 0.0, 0.0, np.pi * axis]])
+        expected = dimrig.apply_twist(start, np.r_[0.0, 0.0, 0.0, np.pi * axis])
+        np.testing.assert_allclose(world.gripper_poses()[0], expected, atol=1e-6)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from dimrig.experiments import planar_winding, rope_winding
+from dimrig.experiments import cylinder_clearance, planar_winding, rope_winding
 
 CYLINDER_CENTRE, CYLINDER_RADIUS, CYLINDER_HEIGHT = (0.0, 0.25), 0.15, 0.3  # the defaults
 GRIPPER_RADIUS = 0.005
@@ -26,6 +26,7 @@ def test_the_gripper_never_touches_the_cylinder_or_the_table(winding):
     below_top = centres[:, 2] < CYLINDER_HEIGHT + GRIPPER_RADIUS
     assert np.all(beside[below_top] > CYLINDER_RADIUS + GRIPPER_RADIUS)
     assert np.all(centres[:, 2] > GRIPPER_RADIUS)
+    assert np.all(cylinder_clearance(winding) > 0)
 
 
 def test_the_rope_is_not_torn(winding):

@@ -40,6 +40,11 @@ def crossing_rows(R, r):
     return np.column_stack([np.cross(R[n], r) for n in range(3)])
 
 
+def rows_mixed_up(function):
+    """Right columns, wrong rows: each x, y and z sorted on its own."""
+    return lambda *args: np.sort(np.asarray(function(*args)), axis=0)
+
+
 def broken(*args):
     raise KeyError("oops")
 
@@ -98,6 +103,7 @@ CHECKS = [
         [
             (lambda c, r, h: solutions.cylinder_targets(c, r - 0.005, h), "surface itself"),
             (lambda c, r, h: solutions.cylinder_targets(c, r, h)[:300], "expected 630"),
+            (rows_mixed_up(solutions.cylinder_targets), "not where expected"),
         ],
     ),
 ]

@@ -9,6 +9,7 @@ The teacher's answers are in `dimrig.exercises.solutions`.
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .. import geodesic_distances, point_jacobian, rigidity, stretching_correction
 from ..experiments.rope import cylinder_targets
@@ -270,8 +271,9 @@ def check_cylinder_targets(function):
         return Feedback(
             exercise, False, [f"return one row (x, y, z) per target, got shape {result.shape}"]
         )
+    # the same set of points, in any order: every row has its twin in the expected set
     if result.shape == expected.shape and np.allclose(
-        np.sort(result, axis=0), np.sort(expected, axis=0), atol=1e-9
+        cKDTree(expected).query(result)[0], 0.0, atol=1e-9
     ):
         return Feedback(
             exercise, True, [f"{len(expected)} targets on the side, just outside the surface"]

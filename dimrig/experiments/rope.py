@@ -69,3 +69,16 @@ def rope_winding(
             rotation=False,
         )
         return run(world, task, controller, iterations, noise=noise, seed=seed)
+
+
+def cylinder_clearance(
+    history, center=(0.0, 0.25), radius=0.15, height=CYLINDER_HEIGHT, gripper_radius=0.005
+):
+    """(T,) the distance from the gripper's sphere to the cylinder at each iteration, from
+    the geometry (History.clearance is to the nearest obstacle, which is often the table)."""
+    centres = history.gripper_poses[:, 0, :3, 3]
+    sideways = np.hypot(centres[:, 0] - center[0], centres[:, 1] - center[1]) - radius
+    above = centres[:, 2] - height
+    outside = np.hypot(np.maximum(sideways, 0.0), np.maximum(above, 0.0))
+    inside = np.minimum(np.maximum(sideways, above), 0.0)  # negative when inside
+    return outside + inside - gripper_radius

@@ -35,6 +35,13 @@ class MeshcatView:
         self, n_points, n_grippers, *, cylinders=(), table=None, targets=None, point_radius=0.01
     ):
         self.vis = meshcat.Visualizer()
+        try:
+            self._build(n_points, n_grippers, cylinders, table, targets, point_radius)
+        except Exception:
+            self.close()  # never leave a server behind
+            raise
+
+    def _build(self, n_points, n_grippers, cylinders, table, targets, point_radius):
         self.n_points, self.n_grippers = int(n_points), int(n_grippers)
         self.vis.delete()
         for i in range(self.n_points):

@@ -10,6 +10,7 @@ Bullet's own collision detector (getClosestPoints), as in the paper.
 
 import numpy as np
 import pybullet as p
+from scipy.spatial.transform import Rotation
 
 from .. import _checks
 from ..kinematics import apply_twist
@@ -20,14 +21,7 @@ ALL_DOFS = (0, 1, 2, 3, 4, 5)
 
 def _quaternion(R):
     """pybullet's (x, y, z, w) quaternion of a rotation matrix."""
-    w = np.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
-    x = np.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0
-    y = np.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0
-    z = np.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0
-    x = np.copysign(x, R[2, 1] - R[1, 2])
-    y = np.copysign(y, R[0, 2] - R[2, 0])
-    z = np.copysign(z, R[1, 0] - R[0, 1])
-    return [x, y, z, w]
+    return Rotation.from_matrix(R).as_quat().tolist()
 
 
 def _pose(position, quaternion):
