@@ -5,7 +5,7 @@ sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indic
 release(g). Only this package and the visualisation import a simulator or a viewer.
 """
 
-from .bullet import BulletRope
+from .bullet import BulletCloth, BulletRope
 from .planar import PlanarRope, SimulationError
 
-__all__ = ["BulletRope", "PlanarRope", "SimulationError"]
+__all__ = ["BulletCloth", "BulletRope", "PlanarRope", "SimulationError"]

@@ -8,6 +8,9 @@ off obstacles is the controller's job, and their distance to each obstacle comes
 Bullet's own collision detector (getClosestPoints), as in the paper.
 """
 
+import os
+import tempfile
+
 import numpy as np
 import pybullet as p
 from scipy.spatial.transform import Rotation
@@ -45,6 +48,7 @@ class BulletWorld:
         settle_steps=6,
         gripper_radius=0.005,
         solver_iterations=50,
+        deformable=False,
     ):
         self.dt = _checks.positive(dt, "dt")
         self.steps_per_command = _checks.count(steps_per_command, "steps_per_command")
@@ -52,6 +56,9 @@ class BulletWorld:
         self.gripper_radius = _checks.positive(gripper_radius, "gripper_radius")
         solver_iterations = _checks.count(solver_iterations, "solver_iterations")
         self.client = p.connect(p.GUI if gui else p.DIRECT)
+        if deformable:
+            # Soft-body springs act only in the deformable world, which must come first.
+            self._call(p.resetSimulation, p.RESET_USE_DEFORMABLE_WORLD)
         self._grippers = []  # pybullet body ids
         self.grasped = []
         self.obstacles = []  # pybullet body ids: the table first
@@ -88,6 +95,14 @@ class BulletWorld:
             pass
 
     # -- obstacles and grippers ---------------------------------------------------------------
+
+    def add_box(self, center, half_extents):
+        """A static box, such as a table top."""
+        shape = self._call(p.createCollisionShape, p.GEOM_BOX, halfExtents=list(half_extents))
+        body = self._call(p.createMultiBody, 0, shape, basePosition=list(center))
+        self._call(p.changeDynamics, body, -1, lateralFriction=0.5)
+        self.obstacles.append(body)
+        return body
 
     def add_cylinder(self, x, y, radius, height):
         """A static upright cylinder standing on the table."""
@@ -305,4 +320,133 @@ class BulletRope(BulletWorld):
             raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
         for pin in self._pins.pop(g, []):
             self._call(p.removeConstraint, pin)
+        self.grasped[g] = np.zeros(0, dtype=np.intp)
+
+
+def _grid_obj(path, n, size):
+    """An n x n grid of vertices, `size` metres square at z = 0, as a triangle mesh file."""
+    xs = np.linspace(0.0, size, n)
+    with open(path, "w") as file:
+        for j in range(n):
+            for i in range(n):
+                file.write(f"v {xs[i]:.9f} {xs[j]:.9f} 0\n")
+        for j in range(n - 1):
+            for i in range(n - 1):
+                a = j * n + i + 1  # OBJ counts vertices from 1
+                file.write(f"f {a} {a + 1} {a + n + 1}\nf {a} {a + n + 1} {a + n}\n")
+
+
+class BulletCloth(BulletWorld):
+    """A square cloth of n x n nodes, `size` metres wide, as a mass-spring soft body.
+
+    It is laid flat at height `height`, its corner node 0 at `corner` (x, y), row by row
+    along +x then +y (node j * n + i). `grasp` holds the node indices of each gripper
+    (default: the two corners of the first row). `table` is an optional box
+    (x, y, half width, half depth, height) standing on the floor. Soft bodies need
+    pybullet's deformable world; NOTES: masses much below 0.1 kg go unstable.
+
+    >>> with BulletCloth(n=5, size=0.2) as cloth:
+    ...     cloth.sense_points().shape, len(cloth.grasped)
+    ((25, 3), 2)
+    """
+
+    def __init__(
+        self,
+        n=20,
+        size=0.5,
+        grasp=None,
+        table=None,
+        seed=0,
+        *,
+        height=0.3,
+        corner=(0.0, 0.0),
+        mass=0.2,
+        stiffness=40.0,
+        damping=0.1,
+        friction=0.5,
+        **options,
+    ):
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+            raise ValueError(f"n must be an integer >= 2, got {n!r}")
+        self.n = int(n)
+        self.size = _checks.positive(size, "size")
+        height = _checks.nonnegative(height, "height")
+        corner = _checks.finite_array(corner, "corner", (2,))
+        mass = _checks.positive(mass, "mass")
+        stiffness = _checks.positive(stiffness, "stiffness")
+        damping = _checks.nonnegative(damping, "damping")
+        friction = _checks.nonnegative(friction, "friction")
+        grasp = [[0], [self.n - 1]] if grasp is None else grasp
+        grasp = _checks.grasp_sets(grasp, self.n * self.n, "grasp")
+        if table is not None:
+            table = _checks.finite_array(table, "table", (5,))
+            if np.any(table[2:] <= 0):
+                raise ValueError("table must be (x, y, half width, half depth, height) > 0")
+        super().__init__(deformable=True, **options)
+        self.seed = seed  # the cloth is laid flat: the seed is kept for the interface
+
+        xs = np.linspace(0.0, self.size, self.n)
+        x, y = np.meshgrid(xs, xs)
+        self.rest_points = np.c_[
+            corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(self.n * self.n, height)
+        ]
+        index = np.arange(self.n * self.n).reshape(self.n, self.n)
+        self.edges = np.vstack(
+            [
+                np.c_[index[:, :-1].ravel(), index[:, 1:].ravel()],
+                np.c_[index[:-1, :].ravel(), index[1:, :].ravel()],
+            ]
+        )
+        with tempfile.TemporaryDirectory() as folder:
+            mesh = os.path.join(folder, "cloth.obj")
+            _grid_obj(mesh, self.n, self.size)
+            self.body = self._call(
+                p.loadSoftBody,
+                mesh,
+                basePosition=[corner[0], corner[1], height],
+                scale=1.0,
+                mass=mass,
+                useNeoHookean=0,
+                useBendingSprings=1,
+                useMassSpring=1,
+                springElasticStiffness=stiffness,
+                springDampingStiffness=damping,
+                springDampingAllDirections=1,
+                useSelfCollision=0,
+                frictionCoeff=friction,
+                useFaceContact=1,
+                collisionMargin=0.005,
+            )
+        if table is not None:
+            x, y, half_width, half_depth, top = table
+            self.add_box([x, y, top / 2], [half_width, half_depth, top / 2])
+        self._anchors = {}
+        for indices in grasp:
+            self.grasp(len(self._grippers), indices)
+
+    def sense_points(self):
+        """(n * n, 3) node positions of the simulated mesh."""
+        _, vertices = self._call(p.getMeshData, self.body, -1, flags=p.MESH_DATA_SIMULATION_MESH)
+        return np.array(vertices)
+
+    def grasp(self, g, indices):
+        """Gripper g (a new one when g == G) anchors the nodes `indices` where they are."""
+        indices = _checks.grasp_sets([indices], self.n * self.n, "indices")[0]
+        if not 0 <= g <= len(self._grippers):
+            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
+        if g == len(self._grippers):
+            self._add_gripper(self.sense_points()[indices].mean(axis=0))
+        self.release(g)
+        self._anchors[g] = [
+            self._call(p.createSoftBodyAnchor, self.body, int(i), self._grippers[g], -1)
+            for i in indices
+        ]
+        self.grasped[g] = indices
+
+    def release(self, g):
+        """Gripper g lets go: its anchors are removed."""
+        if not 0 <= g < len(self._grippers):
+            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
+        for anchor in self._anchors.pop(g, []):
+            self._call(p.removeConstraint, anchor)
         self.grasped[g] = np.zeros(0, dtype=np.intp)
