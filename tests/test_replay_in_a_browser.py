@@ -45,13 +45,15 @@ def screenshot(page, path, milliseconds, profile):
 
 
 def meshcat_servers():
+    """The process ids of the meshcat servers running now (other runs' ones included)."""
     found = subprocess.run(["pgrep", "-f", "meshcat.servers"], capture_output=True, text=True)
-    return found.stdout.split()
+    return set(found.stdout.split())
 
 
 @needs_chromium
 def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
     history = rope_winding(iterations=30)
+    before = meshcat_servers()
     page = save_replay(
         tmp_path / "replay.html",
         history,
@@ -59,7 +61,7 @@ def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
         table=((-0.5, -0.5), (1.5, 0.7)),
         targets=cylinder_targets(),
     )
-    assert not meshcat_servers(), "the meshcat server was left running"
+    assert meshcat_servers() <= before, "the meshcat server was left running"
     early = screenshot(page, tmp_path / "early.png", 200, tmp_path / "profile-early")
     late = screenshot(page, tmp_path / "late.png", 3000, tmp_path / "profile-late")
     assert early.std() > 0.05  # not a blank page
@@ -70,7 +72,9 @@ def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
 
 
 def test_the_live_view_runs_without_a_browser_and_leaves_no_server():
+    before = meshcat_servers()
     with MeshcatView(5, 1, cylinders=[(0.0, 0.25, 0.15, 0.3)], targets=cylinder_targets()) as view:
         assert view.url().startswith("http://127.0.0.1:")
         view.update(np.zeros((5, 3)), np.eye(4)[None])
-    assert not meshcat_servers()
+        assert meshcat_servers() - before  # its own server was running
+    assert meshcat_servers() <= before
