@@ -245,7 +245,14 @@ def _parse(argv):
     return args
 
 
-def _index(made, missing):
+def _index(made, missing, previous=""):
+    """The index of figures/: a row per figure. A figure not made in this run keeps the row
+    an earlier run wrote for it (in `previous`, the old index), so `--only` updates rows."""
+    earlier = {}
+    for line in previous.splitlines():
+        cells = line.split(" | ")
+        if line.startswith("| fig") and len(cells) >= 3:
+            earlier[cells[0][2:]] = line
     lines = [
         "# The paper's figures, regenerated",
         "",
@@ -260,8 +267,11 @@ def _index(made, missing):
             status = ", ".join(f"`{Path(path).name}`" for path in paths) + f" | {shows}"
         elif figure.name in missing:
             status = f"not made yet | needs {figure.needs}"
+        elif figure.name in earlier:
+            lines.append(earlier[figure.name])
+            continue
         else:
-            status = "not requested in this run |"
+            status = "not made yet | not requested in this run"
         lines.append(f"| {figure.name} | {figure.caption} | {status} |")
     return "\n".join(lines) + "\n"
 
@@ -280,7 +290,8 @@ def main(argv=None):
         else:
             made[figure.name] = figure.make(out, args.quick)
             print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name][0])}")
-    (out / "README.md").write_text(_index(made, missing))
+    index = out / "README.md"
+    index.write_text(_index(made, missing, index.read_text() if index.exists() else ""))
     print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
     return 0
 

@@ -55,3 +55,13 @@ def test_fig1_is_made_from_the_planar_rope(tmp_path):
     assert sideways[0] == 1.0 and sideways[-1] < 0.5  # diminishing when dragged sideways
     assert np.all(towed > 0.9)  # towed lengthwise, the rope moves as one piece
     assert "fig1-diminishing-rigidity.png" in (tmp_path / "README.md").read_text()
+
+
+def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
+    assert main(["--out", str(tmp_path), "--only", "fig1", "--quick"]) == 0
+    assert main(["--out", str(tmp_path), "--only", "fig5"]) == 0
+    index = (tmp_path / "README.md").read_text()
+    assert "fig1-diminishing-rigidity.png" in index  # kept from the first run
+    assert (
+        "| fig5 | Snapshots of the cloth spreading across a table | not made yet | needs" in index
+    )
