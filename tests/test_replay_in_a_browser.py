@@ -3,6 +3,7 @@
 import os
 import shutil
 import subprocess
+from pathlib import Path
 
 import matplotlib.image
 import numpy as np
@@ -46,8 +47,15 @@ def screenshot(page, path, milliseconds, profile):
 
 def meshcat_servers():
     """The process ids of the meshcat servers running now (other runs' ones included)."""
-    found = subprocess.run(["pgrep", "-f", "meshcat.servers"], capture_output=True, text=True)
-    return set(found.stdout.split())
+    running = set()
+    for folder in Path("/proc").glob("[0-9]*"):
+        try:
+            command = (folder / "cmdline").read_bytes()
+        except OSError:  # the process ended meanwhile
+            continue
+        if b"meshcat.servers" in command:
+            running.add(folder.name)
+    return running
 
 
 @needs_chromium
