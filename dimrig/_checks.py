@@ -59,10 +59,10 @@ def positive(value, name):
     return number
 
 
-def count(value, name):
-    """An integer >= 1 (a bool or a float such as 2.5 is refused)."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+def count(value, name, minimum=1):
+    """An integer >= `minimum` (a bool or a float such as 2.5 is refused)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return int(value)
 
 

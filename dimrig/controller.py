@@ -4,7 +4,7 @@ import numpy as np
 
 from . import _checks
 from .avoidance import _avoid_obstacle
-from .jacobian import _jacobian, _rigidity, closest_grasped
+from .jacobian import _jacobian, _rigidity, closest_grasped, geodesic_distances
 from .solve import _apply_pseudo_inverse, _clamp_step
 from .stretching import StretchLimits
 
@@ -60,6 +60,14 @@ class Controller:
         if len(self.moving) == 0:
             raise ValueError(f"dofs {self.dofs.tolist()} with rotation=False leave nothing to move")
         self.grasped = grasped
+
+    @classmethod
+    def for_world(cls, world, **options):
+        """A Controller for what a world tells the controller: D from its natural shape
+        (along its edges, if it has any), its grasp, and the twist components its grippers
+        can move. `options` are the constructor's keywords (k, lam, beta, alpha, ...)."""
+        D = geodesic_distances(world.rest_points, world.edges)
+        return cls(D, world.grasped, dofs=world.dofs, **options)
 
     @property
     def grasped(self):

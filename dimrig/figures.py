@@ -23,9 +23,6 @@ class Figure:
 
 def make_fig1(out, quick):
     """Fig. 1 (left) from data: drag the planar rope's end sideways, and tow it lengthwise."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from scipy.optimize import curve_fit
 
@@ -106,9 +103,6 @@ def _curves(out, name, runs, label, xlabel="iteration"):
 
 def make_fig2(out, quick):
     """Fig. 2: snapshots of the rope winding around the cylinder, and a replay page."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from .experiments import cylinder_clearance, cylinder_targets
@@ -141,9 +135,6 @@ def make_fig2(out, quick):
 
 def make_fig3(out, quick):
     """Fig. 3: rho against iteration for k from 4 to 40 per metre (0.2 to 2.0 per unit)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     ks = [4.0, 20.0, 40.0] if quick else [4.0 * i for i in range(1, 11)]
     runs = {k: _winding(k, 0.0, quick) for k in ks}
     png, data = _curves(out, "fig3-rope-winding-k", runs, lambda k: f"k = {k:.0f} /m")
@@ -163,9 +154,6 @@ def make_fig3(out, quick):
 
 def make_fig4(out, quick):
     """Fig. 4: rho against iteration for several levels of sensor noise, k = 10 per metre."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     sigmas = [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
     runs = {sigma: _winding(10.0, sigma, quick) for sigma in sigmas}
     png, data = _curves(
@@ -278,6 +266,9 @@ def _index(made, missing, previous=""):
 
 def main(argv=None):
     args = _parse(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only, no display: set once, before any figure is made
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     made, missing = {}, []

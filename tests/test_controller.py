@@ -117,3 +117,15 @@ def test_a_regrasp_recomputes_the_rigidity():
     controller.grasped = [[4]]
     np.testing.assert_allclose(controller.weights, dimrig.rigidity(D, [[4]], 3.0))
     assert controller.weights[4, 0] == 1.0
+
+
+def test_a_controller_for_a_world_takes_its_shape_grasp_and_dofs():
+    from dimrig.worlds import PlanarRope
+
+    world = PlanarRope(n=10, length=0.5, grasp=[0, 9])
+    controller = dimrig.Controller.for_world(world, k=3.0, lam=0.01, beta=1.0, alpha=0.1)
+    np.testing.assert_allclose(
+        controller.D, dimrig.geodesic_distances(world.rest_points, world.edges)
+    )
+    assert [g.tolist() for g in controller.grasped] == [[0], [9]]
+    assert controller.dofs.tolist() == [0, 1, 5]

@@ -35,8 +35,12 @@ class Feedback:
         return self.passed
 
 
-def _call(exercise, function, *args):
-    """The reader's result as a float array, or the Feedback that explains why there is none."""
+def _call(exercise, function, args, like=None, hint=""):
+    """The reader's result as a float array, or the Feedback that explains why there is none.
+
+    With `like` (the expected answer), a result of another shape is refused too, and one of
+    the transposed shape is called so, with `hint` on the expected layout.
+    """
     try:
         result = function(*args)
     except Exception as error:  # the reader's code: any failure is feedback, not a crash
@@ -44,22 +48,19 @@ def _call(exercise, function, *args):
             exercise, False, [f"your function raised {type(error).__name__}: {error}"]
         )
     try:
-        return np.asarray(result, dtype=float), None
+        result = np.asarray(result, dtype=float)
     except (TypeError, ValueError):
         return None, Feedback(
             exercise,
             False,
             [f"your function returned {type(result).__name__}, not an array of numbers"],
         )
-
-
-def _shape_feedback(exercise, result, expected, hint):
-    if result.shape == expected.shape:
-        return None
-    message = f"the result has shape {result.shape}, expected {expected.shape}"
-    if result.shape == expected.shape[::-1]:
-        message += f": it looks transposed ({hint})"
-    return Feedback(exercise, False, [message])
+    if like is not None and result.shape != like.shape:
+        message = f"the result has shape {result.shape}, expected {like.shape}"
+        if result.shape == like.shape[::-1]:
+            message += f": it looks transposed ({hint})"
+        return None, Feedback(exercise, False, [message])
+    return result, None
 
 
 def check_rigidity(function):
@@ -69,11 +70,8 @@ def check_rigidity(function):
     D = geodesic_distances(rest)
     grasped, k = [np.array([0, 1]), np.array([10])], 3.0
     expected = rigidity(D, grasped, k)
-    result, failure = _call(exercise, function, D, grasped, k)
-    if failure is not None:
-        return failure
-    failure = _shape_feedback(
-        exercise, result, expected, "one row per point, one column per gripper"
+    result, failure = _call(
+        exercise, function, (D, grasped, k), expected, "one row per point, one column per gripper"
     )
     if failure is not None:
         return failure
@@ -109,7 +107,7 @@ def check_rotation_block(function):
     R = pose_from(rng.normal(size=3))[:3, :3]
     r = rng.normal(size=3)
     expected = np.column_stack([np.cross(R[:, n], r) for n in range(3)])
-    result, failure = _call(exercise, function, R, r)
+    result, failure = _call(exercise, function, (R, r))
     if failure is not None:
         return failure
     if result.shape != (3, 3):
@@ -147,10 +145,7 @@ def check_stretching_correction(function):
     points[0, 0] += 0.03  # the first link squeezed by 3 cm: slack, nothing to correct
     lam = 0.01
     expected = stretching_correction(points, D, lam)
-    result, failure = _call(exercise, function, points, D, lam)
-    if failure is not None:
-        return failure
-    failure = _shape_feedback(exercise, result, expected, "one row per point")
+    result, failure = _call(exercise, function, (points, D, lam), expected, "one row per point")
     if failure is not None:
         return failure
     if np.allclose(result, expected, atol=1e-9):
@@ -195,7 +190,7 @@ def check_null_space_projector(function):
     exercise = "null-space projector (Eq. 11)"
     J_p = point_jacobian(pose_from([0.3, -0.2, 0.5], [0.1, 0.2, 0.0]), [0.15, 0.1, 0.05])
     expected = np.eye(6) - np.linalg.pinv(J_p) @ J_p
-    result, failure = _call(exercise, function, J_p)
+    result, failure = _call(exercise, function, (J_p,))
     if failure is not None:
         return failure
     if result.shape != (6, 6):
@@ -233,10 +228,9 @@ def check_coverage_desired(function):
     covered = 0.01
     task = Coverage(targets, covered)
     expected = task.desired(points, targets)
-    result, failure = _call(exercise, function, points, targets, covered)
-    if failure is not None:
-        return failure
-    failure = _shape_feedback(exercise, result, expected, "one row per rope point")
+    result, failure = _call(
+        exercise, function, (points, targets, covered), expected, "one row per rope point"
+    )
     if failure is not None:
         return failure
     if np.allclose(result, expected, atol=1e-9):
@@ -264,7 +258,7 @@ def check_cylinder_targets(function):
     exercise = "cylinder targets (Section V.A)"
     center, radius, height = (0.1, 0.2), 0.15, 0.3
     expected = cylinder_targets(center, radius, height)
-    result, failure = _call(exercise, function, center, radius, height)
+    result, failure = _call(exercise, function, (center, radius, height))
     if failure is not None:
         return failure
     if result.ndim != 2 or result.shape[1] != 3:

@@ -47,16 +47,7 @@ def planar_winding(
         iterations = 60 if quick else choose(300, 60)
     world = PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
     task = Coverage(winding_targets(disc), covered=covered)
-    controller = Controller(
-        geodesic_distances(world.rest_points, world.edges),
-        world.grasped,
-        k=k,
-        lam=lam,
-        beta=beta,
-        alpha=alpha,
-        rotation=False,
-        dofs=world.dofs,
-    )
+    controller = Controller.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
     return run(world, task, controller, iterations, noise=noise, seed=seed)
 
 

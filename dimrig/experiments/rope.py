@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .. import Controller, geodesic_distances, run
+from .. import Controller, run
 from ..notebook import choose
 from ..tasks import Coverage
 from ..worlds import BulletRope
@@ -59,14 +59,8 @@ def rope_winding(
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
     with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0)) as world:
-        controller = Controller(
-            geodesic_distances(world.rest_points, world.edges),
-            world.grasped,
-            k=k,
-            lam=lam,
-            beta=beta,
-            alpha=alpha,
-            rotation=False,
+        controller = Controller.for_world(
+            world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False
         )
         return run(world, task, controller, iterations, noise=noise, seed=seed)
 

@@ -60,6 +60,7 @@ class BulletWorld:
             # Soft-body springs act only in the deformable world, which must come first.
             self._call(p.resetSimulation, p.RESET_USE_DEFORMABLE_WORLD)
         self._grippers = []  # pybullet body ids
+        self._holds = {}  # gripper index -> the constraints by which it holds the object
         self.grasped = []
         self.obstacles = []  # pybullet body ids: the table first
         self._call(p.setGravity, 0.0, 0.0, -9.81)
@@ -119,6 +120,26 @@ class BulletWorld:
         self._grippers.append(body)
         self.grasped.append(np.zeros(0, dtype=np.intp))
         return len(self._grippers) - 1
+
+    def grasp(self, g, indices):
+        """Gripper g (a new one when g == G) takes hold of the points `indices` where they
+        are: a pinch grasp, made by the subclass's `_attach`."""
+        indices = _checks.grasp_sets([indices], len(self.rest_points), "indices")[0]
+        if not 0 <= g <= len(self._grippers):
+            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
+        if g == len(self._grippers):
+            self._add_gripper(self.sense_points()[indices].mean(axis=0))
+        self.release(g)
+        self._holds[g] = self._attach(self._grippers[g], indices)
+        self.grasped[g] = indices
+
+    def release(self, g):
+        """Gripper g lets go of what it holds."""
+        if not 0 <= g < len(self._grippers):
+            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
+        for constraint in self._holds.pop(g, []):
+            self._call(p.removeConstraint, constraint)
+        self.grasped[g] = np.zeros(0, dtype=np.intp)
 
     def gripper_poses(self):
         """(G, 4, 4) world-from-gripper transforms."""
@@ -196,9 +217,7 @@ class BulletRope(BulletWorld):
         joint_force=50.0,
         **options,
     ):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-            raise ValueError(f"n must be an integer >= 2, got {n!r}")
-        self.n = int(n)
+        self.n = _checks.count(n, "n", minimum=2)
         self.length = _checks.positive(length, "length")
         self.radius = _checks.positive(radius, "radius")
         self.segment = self.length / self.n
@@ -263,7 +282,6 @@ class BulletRope(BulletWorld):
             self._call(p.setCollisionFilterPair, a, b, -1, -1, 0)
         if cylinder is not None:
             self.add_cylinder(*cylinder)
-        self._pins = {}
         for i in grasp:
             self.grasp(len(self._grippers), [i])
 
@@ -273,35 +291,20 @@ class BulletRope(BulletWorld):
             [self._call(p.getBasePositionAndOrientation, body)[0] for body in self.capsules]
         )
 
-    def grasp(self, g, indices):
-        """Gripper g (a new one when g == G) pins the capsules `indices` where they are."""
-        indices = np.atleast_1d(np.asarray(indices))
-        if (
-            indices.size == 0
-            or not np.issubdtype(indices.dtype, np.integer)
-            or indices.min() < 0
-            or indices.max() >= self.n
-        ):
-            raise ValueError(f"indices must be capsule indices in [0, {self.n}), got {indices!r}")
-        if not 0 <= g <= len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
-        if g == len(self._grippers):
-            self._add_gripper(self.sense_points()[indices].mean(axis=0))
-        self.release(g)
-        gripper = self._grippers[g]
+    def _attach(self, gripper, indices):
+        """Pin each capsule to the gripper where it is, with a fixed joint."""
         g_position, g_orientation = self._call(p.getBasePositionAndOrientation, gripper)
         inverse = p.invertTransform(g_position, g_orientation)
         pins = []
         for i in indices:
-            c_position, c_orientation = self._call(
-                p.getBasePositionAndOrientation, self.capsules[int(i)]
-            )
+            capsule = self.capsules[int(i)]
+            c_position, c_orientation = self._call(p.getBasePositionAndOrientation, capsule)
             offset, turn = p.multiplyTransforms(*inverse, c_position, c_orientation)
             pin = self._call(
                 p.createConstraint,
                 gripper,
                 -1,
-                self.capsules[int(i)],
+                capsule,
                 -1,
                 p.JOINT_FIXED,
                 [0, 0, 0],
@@ -311,16 +314,7 @@ class BulletRope(BulletWorld):
             )
             self._call(p.changeConstraint, pin, maxForce=1000.0)
             pins.append(pin)
-        self._pins[g] = pins
-        self.grasped[g] = indices.astype(np.intp)
-
-    def release(self, g):
-        """Gripper g lets go of what it holds."""
-        if not 0 <= g < len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
-        for pin in self._pins.pop(g, []):
-            self._call(p.removeConstraint, pin)
-        self.grasped[g] = np.zeros(0, dtype=np.intp)
+        return pins
 
 
 def _grid_obj(path, n, size):
@@ -366,9 +360,7 @@ class BulletCloth(BulletWorld):
         friction=0.5,
         **options,
     ):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-            raise ValueError(f"n must be an integer >= 2, got {n!r}")
-        self.n = int(n)
+        self.n = _checks.count(n, "n", minimum=2)
         self.size = _checks.positive(size, "size")
         height = _checks.nonnegative(height, "height")
         corner = _checks.finite_array(corner, "corner", (2,))
@@ -420,7 +412,6 @@ class BulletCloth(BulletWorld):
         if table is not None:
             x, y, half_width, half_depth, top = table
             self.add_box([x, y, top / 2], [half_width, half_depth, top / 2])
-        self._anchors = {}
         for indices in grasp:
             self.grasp(len(self._grippers), indices)
 
@@ -429,24 +420,6 @@ class BulletCloth(BulletWorld):
         _, vertices = self._call(p.getMeshData, self.body, -1, flags=p.MESH_DATA_SIMULATION_MESH)
         return np.array(vertices)
 
-    def grasp(self, g, indices):
-        """Gripper g (a new one when g == G) anchors the nodes `indices` where they are."""
-        indices = _checks.grasp_sets([indices], self.n * self.n, "indices")[0]
-        if not 0 <= g <= len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
-        if g == len(self._grippers):
-            self._add_gripper(self.sense_points()[indices].mean(axis=0))
-        self.release(g)
-        self._anchors[g] = [
-            self._call(p.createSoftBodyAnchor, self.body, int(i), self._grippers[g], -1)
-            for i in indices
-        ]
-        self.grasped[g] = indices
-
-    def release(self, g):
-        """Gripper g lets go: its anchors are removed."""
-        if not 0 <= g < len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
-        for anchor in self._anchors.pop(g, []):
-            self._call(p.removeConstraint, anchor)
-        self.grasped[g] = np.zeros(0, dtype=np.intp)
+    def _attach(self, gripper, indices):
+        """Anchor each node to the gripper where it is."""
+        return [self._call(p.createSoftBodyAnchor, self.body, int(i), gripper, -1) for i in indices]

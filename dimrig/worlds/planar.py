@@ -60,9 +60,7 @@ class PlanarRope:
         move_time=0.1,
         settle_time=0.5,
     ):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-            raise ValueError(f"n must be an integer >= 2, got {n!r}")
-        self.n = int(n)
+        self.n = _checks.count(n, "n", minimum=2)
         self.length = _checks.positive(length, "length")
         self.spacing = self.length / (self.n - 1)
         self.jitter = _checks.nonnegative(jitter, "jitter")
