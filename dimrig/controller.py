@@ -18,7 +18,8 @@ class Controller:
     step (Algorithm 3, line 16). `rotation`, `rotation_scale` and `lever` are passed to the
     Jacobian (Eqs. 5-8). `dofs` names the twist components the grippers can move (a planar
     world's (0, 1, 5)): Eq. 9 is solved over those columns of J alone and the other
-    components of the command are zero.
+    components of the command are zero. `correction=False` leaves Algorithm 1 out (Eq. 9
+    instead of Eq. 10), for the comparison of Section V.D.
 
     >>> from dimrig import geodesic_distances
     >>> rest = np.c_[np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]
@@ -43,6 +44,7 @@ class Controller:
         rotation_scale=1.0,
         lever="grasp",
         dofs=None,
+        correction=True,
     ):
         self.D = _checks.distance_matrix(D)
         self.k = _checks.nonnegative(k, "k")
@@ -54,6 +56,7 @@ class Controller:
         self.rotation_scale = _checks.nonnegative(rotation_scale, "rotation_scale")
         self.lever = _checks.lever(lever)
         self.dofs = _checks.dofs(dofs)
+        self.correction = _checks.flag(correction, "correction")
         # Without rotation the rotation columns of J are zero: leave them out of the solve
         # (and of the avoidance) instead of asking the damped fallback to find that out.
         self.moving = self.dofs if self.rotation else self.dofs[self.dofs < 3]
@@ -62,12 +65,14 @@ class Controller:
         self.grasped = grasped
 
     @classmethod
-    def for_world(cls, world, **options):
+    def for_world(cls, world, user_grippers=0, **options):
         """A Controller for what a world tells the controller: D from its natural shape
         (along its edges, if it has any), its grasp, and the twist components its grippers
-        can move. `options` are the constructor's keywords (k, lam, beta, alpha, ...)."""
+        can move. In a collaborative task the first `user_grippers` belong to the user and
+        the controller moves the rest. `options` are the constructor's keywords (k, lam,
+        beta, alpha, ...)."""
         D = geodesic_distances(world.rest_points, world.edges)
-        return cls(D, world.grasped, dofs=world.dofs, **options)
+        return cls(D, world.grasped[user_grippers:], dofs=world.dofs, **options)
 
     @property
     def grasped(self):
@@ -107,7 +112,7 @@ class Controller:
         closest = self._check_closest(closest)
 
         J = self._jacobian(points, gripper_poses)
-        correction = self.stretch_limits(points)
+        correction = self.stretch_limits(points) if self.correction else 0.0
         if len(self.moving) < 6:
             J = J[:, (6 * np.arange(self.n_grippers)[:, None] + self.moving).ravel()]
         solved = _apply_pseudo_inverse(J, (desired + correction).ravel())

@@ -163,6 +163,197 @@ def make_fig4(out, quick):
     return [png, data], f"final rho by noise level: {finals}"
 
 
+TABLE_BOX = [((0.0, 0.0, 0.15), (0.4, 0.4, 0.3))]  # the spreading table: centre, size
+_cloth_runs = {}
+
+
+def _spreading(noise, seed, quick):
+    """cloth_spreading runs, kept for the other figures of the same invocation."""
+    from .experiments import cloth_spreading
+
+    key = ("spreading", float(noise), int(seed), bool(quick))
+    if key not in _cloth_runs:
+        _cloth_runs[key] = cloth_spreading(noise=noise, seed=seed, quick=quick)
+    return _cloth_runs[key]
+
+
+def _save(fig, path, dpi=110):
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def _frames(T, parts=4):
+    return sorted({round(f) for f in np.linspace(0, T - 1, parts + 1)})
+
+
+def make_fig5(out, quick):
+    """Fig. 5: snapshots of the cloth spreading across the table, with lines from table
+    points to their closest cloth points, and a replay page."""
+    from .experiments import table_clearance, table_targets
+    from .viz.scene import save_replay
+    from .viz.snapshots import snapshot_strip
+
+    history = _spreading(0.0, 0, quick)
+    targets = table_targets()
+    shown = targets[::37]  # a few of the 1089 targets, for legible lines
+
+    def lines(ax, t, points):
+        nearest = points[np.argmin(np.linalg.norm(shown[:, None] - points[None], axis=2), axis=1)]
+        for a, b in zip(shown, nearest, strict=True):
+            ax.plot(*np.c_[a, b], color="purple", lw=0.6)
+        square = np.array([[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2], [-0.2, -0.2]])
+        ax.plot(square[:, 0], square[:, 1], 0.3, color="0.4", lw=1)
+
+    n = round(np.sqrt(history.points.shape[1]))
+    fig = snapshot_strip(history, _frames(len(history)), grid=n, decorate=lines, azimuth=-120)
+    png = _save(fig, out / "fig5-cloth-spreading.png")
+    data = out / "fig5-cloth-spreading.npz"
+    np.savez_compressed(data, errors=history.errors, coverage=history.coverage)
+    replay = save_replay(
+        out / "fig5-cloth-spreading-replay.html", history, every=4, boxes=TABLE_BOX
+    )
+    shows = (
+        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations: "
+        f"{100 * history.coverage[0]:.0f} % of the table covered at the start, "
+        f"{100 * history.coverage[-1]:.0f} % at the end (rho {history.errors[0]:.0f} -> "
+        f"{history.errors[-1]:.0f} m); the grippers stay at least "
+        f"{1000 * table_clearance(history).min():.1f} mm from the table"
+    )
+    return [png, data, replay], shows
+
+
+def make_fig7(out, quick):
+    """Fig. 7: cloth spreading, rho (and coverage) against iteration by noise level, the
+    mean and the spread over seeds."""
+    import matplotlib.pyplot as plt
+
+    sigmas = [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
+    seeds = [0] if quick else [0, 1, 2]
+    errors, coverage = {}, {}
+    for sigma in sigmas:
+        runs = [_spreading(sigma, seed, quick) for seed in (seeds if sigma else [0])]
+        errors[sigma] = np.stack([h.errors for h in runs])
+        coverage[sigma] = np.stack([h.coverage for h in runs])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
+    for shade, sigma in zip(np.linspace(0.35, 1.0, len(sigmas)), sigmas, strict=True):
+        color = plt.cm.Greys(shade)
+        for ax, values in zip(axes, (errors[sigma], 100 * coverage[sigma]), strict=True):
+            ax.plot(values.mean(axis=0), color=color, label=f"sigma = {1000 * sigma:.0f} mm")
+            ax.fill_between(
+                np.arange(values.shape[1]),
+                values.min(axis=0),
+                values.max(axis=0),
+                color=color,
+                alpha=0.25,
+                lw=0,
+            )
+    axes[0].set_ylabel("rho (m)")
+    axes[1].set_ylabel("table covered (%)")
+    for ax in axes:
+        ax.set_xlabel("iteration")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"mean and range over {len(seeds)} seed(s) (sigma = 0 is deterministic)")
+    fig.tight_layout()
+    png = _save(fig, out / "fig7-cloth-spreading-noise.png", dpi=120)
+    data = out / "fig7-cloth-spreading-noise.npz"
+    np.savez_compressed(
+        data,
+        sigmas=np.array(sigmas),
+        **{f"errors_{i}": errors[s] for i, s in enumerate(sigmas)},
+        **{f"coverage_{i}": coverage[s] for i, s in enumerate(sigmas)},
+    )
+    finals = ", ".join(
+        f"{1000 * s:.0f} mm: {100 * coverage[s][:, -1].min():.0f}-"
+        f"{100 * coverage[s][:, -1].max():.0f} %"
+        for s in sigmas
+    )
+    return [png, data], f"final coverage by noise level (range over seeds): {finals}"
+
+
+def make_fig6(out, quick):
+    """Fig. 6: the collaborative folding, with the plane of symmetry and the robot's points
+    coloured by the distance to their match; and a replay page."""
+    from .experiments import ScriptedUser, collaborative_folding, folding_plan
+    from .tasks import Symmetry
+    from .viz.scene import save_replay
+    from .viz.snapshots import snapshot_strip
+
+    n = 14
+    pause, speed = (20, 0.006) if quick else (40, 0.003)
+    user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
+    history = collaborative_folding(user=user, quick=quick)
+    rest = history.points[0]
+    task = Symmetry(rest * [1, 1, 0], [0, 0, 0], [1, 0, 0], tolerance=1e-3)
+    waits = [i - 1 for i, step in user.log if user.plan[step][0] == "wait"]
+    frames = [0, waits[0] // 2, *waits, len(history) - 1]
+
+    def plane_and_match(ax, t, points):
+        distance = task.distances(points, task.targets(points))
+        shade = np.clip(distance / 0.05, 0, 1)  # red at 5 cm or more, black when matched
+        ax.scatter(*points[task.match].T, c=np.c_[shade, 0 * shade, 0 * shade], s=4)
+        z = [points[:, 2].min(), points[:, 2].max()]
+        ax.plot([0, 0], [-0.25, -0.25], z, color="red", lw=1.5)
+        ax.plot([0, 0], [0.25, 0.25], z, color="red", lw=1.5)
+        ax.plot([0, 0], [-0.25, 0.25], [z[1], z[1]], color="red", lw=1.5)
+
+    colors = ["0.5", "0.5", "tab:blue", "tab:blue"]
+    fig = snapshot_strip(
+        history, frames, grid=n, gripper_colors=colors, decorate=plane_and_match, azimuth=-70
+    )
+    png = _save(fig, out / "fig6-collaborative-folding.png")
+    data = out / "fig6-collaborative-folding.npz"
+    np.savez_compressed(data, errors=history.errors, frames=np.array(frames))
+    replay = save_replay(out / "fig6-collaborative-folding-replay.html", history, every=4)
+    pairs = len(task.match)
+    settled = ", ".join(f"{history.errors[w]:.2f}" for w in waits)
+    shows = (
+        f"14 x 14 cloth, two folds and the hand-off in {len(history)} iterations: rho (sum "
+        f"over {pairs} matched pairs) at most {history.errors.max():.2f} m, and "
+        f"{settled} m when the user pauses (mean gap under "
+        f"{1000 * max(history.errors[w] for w in waits) / pairs:.0f} mm)"
+    )
+    return [png, data, replay], shows
+
+
+def make_fig8(out, quick):
+    """Fig. 8: the stretching compensation, snapshots with the correction, and the largest
+    strain over time with and without it."""
+    import matplotlib.pyplot as plt
+
+    from .experiments import stretching_compensation
+    from .viz.snapshots import snapshot_strip
+
+    runs = {flag: stretching_compensation(correction=flag, quick=quick) for flag in (True, False)}
+    history = runs[True]
+    pulled = int(np.argmax(runs[False].stretch))
+    frames = [0, pulled // 2, pulled, (pulled + len(history)) // 2, len(history) - 1]
+    colors = ["0.5", "0.5", "tab:blue", "tab:blue"]
+    fig = snapshot_strip(history, frames, grid=14, gripper_colors=colors, azimuth=-70)
+    png = _save(fig, out / "fig8-stretching-compensation.png")
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for flag, style in ((True, "-"), (False, "--")):
+        label = "with the correction" if flag else "without"
+        ax.plot(100 * runs[flag].stretch, style, color="k", label=label)
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("largest strain (E - D) / D (%)")
+    ax.legend()
+    fig.tight_layout()
+    strain = _save(fig, out / "fig8-stretching-strain.png", dpi=120)
+    data = out / "fig8-stretching-compensation.npz"
+    np.savez_compressed(data, with_correction=runs[True].stretch, without=runs[False].stretch)
+    x = {flag: runs[flag].gripper_poses[pulled, 3, 0, 3] for flag in runs}
+    shows = (
+        f"largest strain {100 * runs[True].stretch.max():.0f} % with the correction, "
+        f"{100 * runs[False].stretch.max():.0f} % without; at the user's farthest pull the "
+        f"robot's far gripper is at x = {x[True]:.2f} m with it, {x[False]:.2f} m (the "
+        f"mirror image) without; rho back to {runs[True].errors[-1]:.2f} m at the end"
+    )
+    return [png, strain, data], shows
+
+
 FIGURES = [
     Figure(
         "fig1",
@@ -191,22 +382,26 @@ FIGURES = [
     Figure(
         "fig5",
         "Snapshots of the cloth spreading across a table",
-        "dimrig.worlds.BulletCloth and experiments.cloth_spreading ([4 of 6])",
+        "dimrig.experiments.cloth_spreading (chapter 7)",
+        make_fig5,
     ),
     Figure(
         "fig6",
         "Snapshots of collaborative folding with the plane of symmetry",
-        "experiments.collaborative_folding ([4 of 6])",
+        "dimrig.experiments.collaborative_folding (chapter 8)",
+        make_fig6,
     ),
     Figure(
         "fig7",
         "Cloth spreading: rho against iteration for several noise levels",
-        "experiments.cloth_spreading ([4 of 6])",
+        "dimrig.experiments.cloth_spreading (chapter 7)",
+        make_fig7,
     ),
     Figure(
         "fig8",
         "Snapshots of the stretching compensation",
-        "experiments.stretching_compensation ([4 of 6])",
+        "dimrig.experiments.stretching_compensation (chapter 9)",
+        make_fig8,
     ),
 ]
 

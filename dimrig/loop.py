@@ -34,12 +34,22 @@ class History:
         np.savez_compressed(path, **{f.name: getattr(self, f.name) for f in fields(self)})
 
     @classmethod
+    def concatenate(cls, histories):
+        """One History of several runs, one after another."""
+        histories = list(histories)
+        if not histories:
+            raise ValueError("histories must hold at least one History")
+        return cls(
+            **{f.name: np.concatenate([getattr(h, f.name) for h in histories]) for f in fields(cls)}
+        )
+
+    @classmethod
     def load(cls, path):
         with np.load(path) as data:
             return cls(**{f.name: data[f.name] for f in fields(cls)})
 
 
-def run(world, task, controller, iterations, noise=0.0, seed=0):
+def run(world, task, controller, iterations, noise=0.0, seed=0, user=None):
     """MainLoop, Algorithm 3: `iterations` passes of sense, plan and move.
 
     Each pass senses the points (line 3) and adds zero-mean Gaussian noise of standard
@@ -49,6 +59,13 @@ def run(world, task, controller, iterations, noise=0.0, seed=0):
     point, lets `controller.step` do lines 7-18, and sends the twists to the world
     (line 19, MoveToConfiguration(q_t + qdot)). The controller sees only what a real sensor
     would: noisy points, gripper poses, closest points. The History records the true state.
+
+    A collaborative task (Section V.C) has a `user` who moves the world's first
+    `user.n_grippers` grippers; the controller moves the rest. Each iteration the user's
+    `twists(world)` looks at the world and gives the (U, 6) twists of the user's grippers; it
+    may also re-grasp (the user places grippers where they choose, as in the paper), and the
+    controller learns its own new grasp from `world.grasped`. The run ends early once
+    `user.done`. History then holds every gripper's pose, clearance and command.
     """
     iterations = _checks.count(iterations, "iterations")
     noise = _checks.nonnegative(noise, "noise")
@@ -59,9 +76,19 @@ def run(world, task, controller, iterations, noise=0.0, seed=0):
             f"{sorted(world_dofs)}: build the Controller with dofs=world.dofs"
         )
     rng = np.random.default_rng(seed)
-    G = controller.n_grippers
+    U = 0 if user is None else user.n_grippers
+    G = U + controller.n_grippers
+    if len(world.grasped) != G:
+        raise ValueError(
+            f"the world has {len(world.grasped)} grippers; the user's {U} and the "
+            f"controller's {controller.n_grippers} make {G}"
+        )
     rows = {f.name: [] for f in fields(History)}
     for _ in range(iterations):
+        if user is not None and user.done:
+            break
+        if U and not all(map(np.array_equal, world.grasped[U:], controller.grasped)):
+            controller.grasped = world.grasped[U:]  # the user re-grasped for both sides
         # Copies: a world may hand out a buffer that it later updates in place.
         true_points = np.array(world.sense_points(), dtype=float)
         sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
@@ -69,7 +96,9 @@ def run(world, task, controller, iterations, noise=0.0, seed=0):
         targets = task.targets(sensed)
         desired = task.desired(sensed, targets)
         closest = [world.closest(g) for g in range(G)]
-        qdot = controller.step(sensed, poses, desired, closest)
+        qdot = controller.step(sensed, poses[U:], desired, closest[U:])
+        if U:
+            qdot = np.vstack([user.twists(world), qdot])
 
         true_targets = task.targets(true_points)
         rows["errors"].append(task.error(true_points, true_targets))

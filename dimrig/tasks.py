@@ -3,7 +3,7 @@
 A task has `targets(points)` -> (T, 3), `desired(points, targets)` -> (P, 3) and
 `error(points, targets)` -> rho. `Coverage` is the task of the rope-winding and
 cloth-spreading experiments (Sections V.A and V.B); `Matching` gives every point a target of
-its own, the simplest task there is (and the shape of the folding task of Section V.C).
+its own, the simplest task there is; `Symmetry` is the folding task of Section V.C.
 """
 
 import numpy as np
@@ -91,3 +91,75 @@ class Matching:
         """rho: the sum of the distances from each point to its target."""
         points, targets = self._check(points, targets)
         return float(np.linalg.norm(targets - points, axis=1).sum())
+
+
+class Symmetry:
+    """Keep the robot's half of the object the mirror image of the user's (Section V.C).
+
+    The plane of symmetry passes through `plane_point` with unit normal `plane_normal`,
+    pointing from the user's side to the robot's; it is fixed, as in the paper. Before the
+    task begins the user's half of the natural shape `rest_points` is reflected across the
+    plane and each reflected point is matched to the nearest point of the robot's half.
+    Points within `tolerance` of the plane belong to neither half.
+
+    GetTargets reflects the sensed user half: T = reflect(P_user). DesiredDisplacement is
+    T - P_auto on the matched robot points and zero on the user's half (the robot does not
+    disrupt the user's side on purpose). rho is the sum of the distances between each target
+    and its matched point.
+
+    >>> rest = np.array([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    >>> task = Symmetry(rest, plane_point=[0, 0, 0], plane_normal=[1, 0, 0])
+    >>> points = np.array([[-1.0, 0.5, 0.0], [1.0, 0.0, 0.0]])   # the user lifted its point
+    >>> task.desired(points, task.targets(points)).tolist()
+    [[0.0, 0.0, 0.0], [0.0, 0.5, 0.0]]
+    """
+
+    def __init__(self, rest_points, plane_point, plane_normal, tolerance=1e-6):
+        rest_points = _checks.points(rest_points, "rest_points")
+        self.plane_point = _checks.finite_array(plane_point, "plane_point", (3,))
+        normal = _checks.finite_array(plane_normal, "plane_normal", (3,))
+        if np.linalg.norm(normal) == 0:
+            raise ValueError("plane_normal must be a non-zero vector")
+        self.plane_normal = normal / np.linalg.norm(normal)
+        tolerance = _checks.nonnegative(tolerance, "tolerance")
+        side = (rest_points - self.plane_point) @ self.plane_normal
+        self.user = np.flatnonzero(side < -tolerance)
+        robot = np.flatnonzero(side > tolerance)
+        if len(self.user) == 0 or len(robot) == 0:
+            raise ValueError("rest_points must have points on both sides of the plane")
+        self.n_points = len(rest_points)
+        reflected = self.reflect(rest_points[self.user])
+        self.match = robot[cKDTree(rest_points[robot]).query(reflected)[1]]
+
+    def reflect(self, points):
+        """Mirror points across the plane of symmetry."""
+        side = (points - self.plane_point) @ self.plane_normal
+        return points - 2.0 * side[:, None] * self.plane_normal
+
+    def _check(self, points, targets):
+        points = _checks.points(points)
+        if len(points) != self.n_points:
+            raise ValueError(f"points must have {self.n_points} rows, got {len(points)}")
+        targets = _checks.finite_array(targets, "targets", (len(self.user), 3))
+        return points, targets
+
+    def targets(self, points):
+        """GetTargets: the sensed user half reflected, one target per user point."""
+        points = _checks.points(points)
+        return self.reflect(points[self.user])
+
+    def distances(self, points, targets):
+        """(len(user),) the distance from each target to its matched robot point."""
+        points, targets = self._check(points, targets)
+        return np.linalg.norm(targets - points[self.match], axis=1)
+
+    def desired(self, points, targets):
+        """DesiredDisplacement: T - P_auto on the matched robot points, zero elsewhere."""
+        points, targets = self._check(points, targets)
+        desired = np.zeros_like(points)
+        np.add.at(desired, self.match, targets - points[self.match])
+        return desired
+
+    def error(self, points, targets):
+        """rho: the sum of the distances between the targets and their matched points."""
+        return float(self.distances(points, targets).sum())

@@ -25,18 +25,32 @@ def _target_colors(targets, points):
 
 
 class MeshcatView:
-    """A meshcat scene of an object's points, its grippers, cylinders and targets.
+    """A meshcat scene of an object's points, its grippers, cylinders, boxes and targets.
+
+    `table` is a floor rectangle ((x0, y0), (x1, y1)); `boxes` are (center, size) pairs.
 
     `update(points, gripper_poses)` moves everything; in a notebook, `view.show()` displays
     the viewer inline. `close()` (or leaving a `with` block) stops the server process.
     """
 
     def __init__(
-        self, n_points, n_grippers, *, cylinders=(), table=None, targets=None, point_radius=0.01
+        self,
+        n_points,
+        n_grippers,
+        *,
+        cylinders=(),
+        table=None,
+        boxes=(),
+        targets=None,
+        point_radius=0.01,
     ):
         self.vis = meshcat.Visualizer()
         try:
             self._build(n_points, n_grippers, cylinders, table, targets, point_radius)
+            for k, (center, size) in enumerate(boxes):  # such as a table top at its height
+                node = self.vis["obstacles"][f"box{k}"]
+                node.set_object(g.Box(list(size)), g.MeshLambertMaterial(color=0xD9C9A3))
+                node.set_transform(tf.translation_matrix(list(center)))
         except Exception:
             self.close()  # never leave a server behind
             raise

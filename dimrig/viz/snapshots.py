@@ -5,11 +5,23 @@ import numpy as np
 
 
 def snapshot_strip(
-    history, frames, *, cylinders=(), targets=None, title=None, elevation=35, azimuth=-60
+    history,
+    frames,
+    *,
+    cylinders=(),
+    targets=None,
+    title=None,
+    elevation=35,
+    azimuth=-60,
+    grid=None,
+    gripper_colors=None,
+    decorate=None,
 ):
     """A row of 3D views of a run at iterations `frames`: the object in green, the grippers
     in blue, cylinders in grey and targets from red (far from the object) to black (close),
-    as in the paper's Fig. 2. Returns the matplotlib figure."""
+    as in the paper's Fig. 2. A cloth of `grid` x `grid` nodes is drawn as a wireframe;
+    `gripper_colors` colours each gripper; `decorate(ax, t, points)` adds to each view (the
+    lines and planes of Figs. 5 and 6). Returns the matplotlib figure."""
     fig = plt.figure(figsize=(3.2 * len(frames), 3.4))
     everything = history.points[list(frames)].reshape(-1, 3)
     if targets is not None:
@@ -33,9 +45,15 @@ def snapshot_strip(
                 s=2,
                 depthshade=False,
             )
-        ax.plot(*points.T, "-", color="tab:green", lw=2.5)
+        if grid is None:
+            ax.plot(*points.T, "-", color="tab:green", lw=2.5)
+        else:
+            mesh = points.reshape(grid, grid, 3)
+            ax.plot_wireframe(*np.moveaxis(mesh, -1, 0), color="tab:green", lw=0.6)
+        if decorate is not None:
+            decorate(ax, t, points)
         grippers = history.gripper_poses[t][:, :3, 3]
-        ax.scatter(*grippers.T, color="tab:blue", s=40, depthshade=False)
+        ax.scatter(*grippers.T, color=gripper_colors or "tab:blue", s=40, depthshade=False)
         ax.set_xlim(low[0], high[0])
         ax.set_ylim(low[1], high[1])
         ax.set_zlim(0, max(high[2], 0.1))

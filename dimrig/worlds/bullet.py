@@ -122,14 +122,18 @@ class BulletWorld:
         return len(self._grippers) - 1
 
     def grasp(self, g, indices):
-        """Gripper g (a new one when g == G) takes hold of the points `indices` where they
-        are: a pinch grasp, made by the subclass's `_attach`."""
+        """Gripper g (a new one when g == G) is placed at the centre of the points `indices`
+        and takes hold of them where they are: a pinch grasp, made by the subclass's
+        `_attach`. As in the paper, grasping is not planned: the gripper is put there."""
         indices = _checks.grasp_sets([indices], len(self.rest_points), "indices")[0]
         if not 0 <= g <= len(self._grippers):
             raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
+        centre = self.sense_points()[indices].mean(axis=0)
         if g == len(self._grippers):
-            self._add_gripper(self.sense_points()[indices].mean(axis=0))
+            self._add_gripper(centre)
         self.release(g)
+        orientation = self._call(p.getBasePositionAndOrientation, self._grippers[g])[1]
+        self._call(p.resetBasePositionAndOrientation, self._grippers[g], list(centre), orientation)
         self._holds[g] = self._attach(self._grippers[g], indices)
         self.grasped[g] = indices
 
@@ -148,7 +152,10 @@ class BulletWorld:
         )
 
     def closest(self, g):
-        """(p_gripper, p_obstacle) for gripper g's nearest obstacle, from getClosestPoints."""
+        """(p_gripper, p_obstacle) for gripper g's nearest obstacle, from getClosestPoints.
+
+        A gripper that has gone into an obstacle gets a pair 1e-9 m apart along the
+        direction out of it: in contact, where Algorithm 2 pushes it out at full strength."""
         best = None
         for obstacle in self.obstacles:
             for contact in self._call(p.getClosestPoints, self._grippers[g], obstacle, 100.0):
@@ -156,7 +163,12 @@ class BulletWorld:
                     best = contact
         if best is None:
             return None
-        return np.array(best[5]), np.array(best[6])
+        p_gripper, p_obstacle = np.array(best[5]), np.array(best[6])
+        if best[8] < 0:
+            # Inside the obstacle the two points swap sides: report contact (distance ~0)
+            # along Bullet's normal, so that the avoidance pushes out, not further in.
+            p_obstacle = p_gripper - 1e-9 * np.array(best[7])
+        return p_gripper, p_obstacle
 
     def move_grippers(self, qdot):
         """Apply (G, 6) twists, moving the grippers in `steps_per_command` sub-steps, then let
@@ -318,7 +330,11 @@ class BulletRope(BulletWorld):
 
 
 def _grid_obj(path, n, size):
-    """An n x n grid of vertices, `size` metres square at z = 0, as a triangle mesh file."""
+    """An n x n grid of vertices, `size` metres square at z = 0, as a triangle mesh file.
+
+    Each square is cut along its diagonal that points to the centre, so that the
+    mesh, and the cloth's springs, are mirror-symmetric about both midlines: a symmetry task
+    (Section V.C) then asks for a shape the cloth can take."""
     xs = np.linspace(0.0, size, n)
     with open(path, "w") as file:
         for j in range(n):
@@ -327,7 +343,11 @@ def _grid_obj(path, n, size):
         for j in range(n - 1):
             for i in range(n - 1):
                 a = j * n + i + 1  # OBJ counts vertices from 1
-                file.write(f"f {a} {a + 1} {a + n + 1}\nf {a} {a + n + 1} {a + n}\n")
+                b, c, d = a + 1, a + n + 1, a + n  # counter-clockwise around the square
+                if (2 * i + 1 < n - 1) == (2 * j + 1 < n - 1):
+                    file.write(f"f {a} {b} {c}\nf {a} {c} {d}\n")
+                else:
+                    file.write(f"f {a} {b} {d}\nf {b} {c} {d}\n")
 
 
 class BulletCloth(BulletWorld):

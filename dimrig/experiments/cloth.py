@@ -1,0 +1,296 @@
+"""Cloth: spreading it across a table (Section V.B, Figs. 5 and 7), folding it with a user
+(Section V.C, Fig. 6) and compensating for excessive stretching (Section V.D, Fig. 8)."""
+
+import numpy as np
+
+from .. import Controller, _checks, run
+from ..notebook import choose
+from ..tasks import Coverage, Symmetry
+from ..worlds import BulletCloth
+
+TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (NOTES)
+TABLE_TOP = 0.3
+CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
+GRIPPER_RADIUS = 0.005
+
+
+def table_targets(half=TABLE_HALF, top=TABLE_TOP, step=0.0125):
+    """The table top sampled every `step` metres (1.25 cm, NOTES): the spreading targets."""
+    xs = np.arange(-half, half + 1e-9, step)
+    x, y = np.meshgrid(xs, xs)
+    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top)]
+
+
+def cloth_spreading(
+    *,
+    k=14.0,
+    noise=0.0,
+    iterations=None,
+    seed=0,
+    quick=False,
+    n=15,
+    lam=0.005,
+    beta=400.0,
+    alpha=0.002,
+    covered=0.03,
+    rotation_scale=50.0,
+):
+    """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
+
+    The cloth starts flat, 3 cm above the table top and mostly off its near side (y < -0.2),
+    and drapes over the edge when it settles; the grippers hold the two corners of its far
+    edge, which is over the table, and the targets are the table top (`table_targets`).
+    Rotation is on, with the rotation columns of J scaled by 50 (Section V.B).
+
+    The paper's parameters in metres: k 0.7 -> 14 /m, lambda 0.1 -> 0.005 m. Its beta,
+    100 -> 2000 /m, stops a gripper 0.35 mm from the table, and with steps of 2 mm
+    (alpha * beta = 4) we measured the grippers oscillating and stepping through the table
+    top; 400 /m with alpha = 2 mm keeps alpha * beta < 1 (chapter 6). A target is covered when
+    a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
+    with 1 cm). 400 iterations, 120 when `quick`, 40 in test mode. Returns the History, whose
+    `coverage` is the fraction of the table's targets covered.
+    """
+    if iterations is None:
+        iterations = 120 if quick else choose(400, 40)
+    task = Coverage(table_targets(), covered=covered)
+    grasp = [[n * (n - 1)], [n * n - 1]]  # the far edge's corners
+    table = (0.0, 0.0, TABLE_HALF, TABLE_HALF, TABLE_TOP)
+    corner = (-CLOTH_SIZE / 2, -0.6)
+    with BulletCloth(
+        n=n, size=CLOTH_SIZE, grasp=grasp, table=table, corner=corner, height=TABLE_TOP + 0.03
+    ) as world:
+        _settle(world, 50)
+        controller = Controller.for_world(
+            world,
+            k=k,
+            lam=lam,
+            beta=beta,
+            alpha=alpha,
+            rotation=True,
+            rotation_scale=rotation_scale,
+        )
+        return run(world, task, controller, iterations, noise=noise, seed=seed)
+
+
+def _settle(world, commands):
+    """Let the object come to rest with the grippers still."""
+    still = np.zeros((len(world.grasped), 6))
+    for _ in range(commands):
+        world.move_grippers(still)
+
+
+def table_clearance(history, half=TABLE_HALF, top=TABLE_TOP, gripper_radius=GRIPPER_RADIUS):
+    """(T, G) the distance from each gripper's sphere to the table box, from the geometry
+    (negative inside it): an independent check of Bullet's closest points."""
+    centres = history.gripper_poses[:, :, :3, 3]
+    low = np.array([-half, -half, 0.0])
+    high = np.array([half, half, top])
+    outside = np.linalg.norm(np.maximum(np.maximum(low - centres, centres - high), 0.0), axis=-1)
+    inside = np.minimum(np.max(np.maximum(low - centres, centres - high), axis=-1), 0.0)
+    return outside + inside - gripper_radius
+
+
+# -- the user of Sections V.C and V.D ---------------------------------------------------------
+
+
+class ScriptedUser:
+    """A user who follows a fixed plan, one step after another: the default user.
+
+    The plan is a list of steps:
+    ("move", positions) brings the user's grippers in straight lines to the (U, 3)
+    `positions`, each at most `speed` metres per iteration; ("wait", iterations) holds them
+    still; ("grasp", {g: indices}) puts world gripper g on those points, and
+    ("release", [g, ...]) opens grippers. Re-grasps name the robot's grippers too: as in the
+    paper, the person running the experiment places every gripper (Section V.C).
+    `log` records (iteration, step) as each step finishes; `done` once the plan is over.
+    """
+
+    def __init__(self, plan, n_grippers=2, speed=0.003):
+        self.plan = list(plan)
+        self.n_grippers = _checks.count(n_grippers, "n_grippers")
+        self.speed = _checks.positive(speed, "speed")
+        for step in self.plan:
+            if not (isinstance(step, tuple) and len(step) == 2):
+                raise ValueError(f"plan steps must be (kind, argument) pairs, got {step!r}")
+            if step[0] not in ("move", "wait", "grasp", "release"):
+                raise ValueError(f"plan step kinds are move, wait, grasp, release: {step[0]!r}")
+        self.step = 0
+        self.iteration = 0
+        self.waited = 0
+        self.log = []
+
+    @property
+    def done(self):
+        return self.step >= len(self.plan)
+
+    def _finish(self):
+        self.log.append((self.iteration, self.step))
+        self.step += 1
+        self.waited = 0
+
+    def twists(self, world):
+        """This iteration's (U, 6) twists; grasps and releases happen on the way."""
+        twists = np.zeros((self.n_grippers, 6))
+        while not self.done:
+            kind, argument = self.plan[self.step]
+            if kind == "grasp":
+                for g, indices in argument.items():
+                    world.grasp(g, indices)
+            elif kind == "release":
+                for g in argument:
+                    world.release(g)
+            elif kind == "wait":
+                if self.waited < argument:
+                    self.waited += 1
+                    break
+            else:
+                here = world.gripper_poses()[: self.n_grippers, :3, 3]
+                gap = np.asarray(argument, dtype=float) - here
+                length = np.linalg.norm(gap, axis=1, keepdims=True)
+                if length.max() > 1e-6:
+                    twists[:, :3] = gap * np.minimum(1.0, self.speed / np.maximum(length, 1e-12))
+                    break
+            self._finish()
+        self.iteration += 1
+        return twists
+
+
+def _corners(n):
+    """Node indices of the cloth's corners: (near left, far left, near right, far right)."""
+    return 0, n * (n - 1), n - 1, n * n - 1
+
+
+def collaborative_cloth(n=14, height=0.8, *, k=14.0, lam=0.005, alpha=0.01, correction=True):
+    """The set-up of Sections V.C and V.D: (world, task, controller).
+
+    A 0.5 m cloth of n x n nodes held flat in the air at its four corners, and left to
+    settle: the user's grippers 0 and 1 on its left edge (x < 0; 0 the near corner), the
+    robot's 2 and 3 on its right edge. The task is `Symmetry` about the fixed plane x = 0,
+    halfway between them. The robot's controller moves grippers 2 and 3, translation only:
+    each gripper holds a node or two at its centre, so its rotation barely moves the cloth.
+    The only obstacle is the floor, far below: at beta = 200 /m its gamma is e^-100. No
+    avoidance between grippers (the paper's hand-off needs them to meet). Close the world
+    when done (`with world:`).
+    """
+    world = BulletCloth(
+        n=n,
+        size=CLOTH_SIZE,
+        grasp=[[corner] for corner in _corners(n)],
+        corner=(-CLOTH_SIZE / 2, -CLOTH_SIZE / 2),
+        height=height,
+    )
+    try:
+        task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])
+        _settle(world, 50)
+        controller = Controller.for_world(
+            world,
+            user_grippers=2,
+            k=k,
+            lam=lam,
+            alpha=alpha,
+            beta=200.0,
+            rotation=False,
+            correction=correction,
+        )
+    except Exception:
+        world.close()
+        raise
+    return world, task, controller
+
+
+def folding_plan(n=14, height=0.8, size=CLOTH_SIZE, pause=40):
+    """The two folds and the hand-off of Section V.C, for the cloth of `collaborative_cloth`.
+
+    1. The user's far gripper swings its corner over, in a half circle, onto the near corner
+       (the robot mirrors it); both sides re-grasp: the near gripper takes both corners, the
+       far one the middle of the folded edge.
+    2. The user lays the folded edge out straight, then brings both grippers to the plane of
+       symmetry, where the robot's are (the robot mirrors, so the cloth folds in half again).
+    3. Hand-off: the user's grippers take the robot's points too and the robot lets go.
+    Each move ends with `pause` iterations for the robot to catch up.
+    """
+    half = size / 2
+    near_left, far_left, near_right, far_right = _corners(n)
+    middle = [n * (n // 2 - 1), n * (n // 2)]  # the left edge's middle nodes
+    robot_middle = [m + n - 1 for m in middle]  # and the right edge's
+    near = np.array([-half, -half, height])
+    swing = [
+        [near, [-half, half * np.cos(a), height + half * np.sin(a)]]
+        for a in np.linspace(0.0, np.pi, 13)[1:]
+    ]
+    swing[-1][1] = near + [0.0, 0.02, 0.02]  # just beside the near corner
+    plan = [("move", np.array(waypoint)) for waypoint in swing]
+    plan += [
+        ("wait", pause),
+        (
+            "grasp",
+            {
+                0: [near_left, far_left],
+                1: middle,
+                2: [near_right, far_right],
+                3: robot_middle,
+            },
+        ),
+        ("move", np.array([near, [-half, 0.0, height]])),
+        ("wait", pause),
+        ("move", np.array([[-0.02, -half, height], [-0.02, 0.0, height]])),
+        ("wait", pause),
+        ("grasp", {0: [near_left, far_left, near_right, far_right], 1: middle + robot_middle}),
+        ("release", [2, 3]),
+    ]
+    return plan
+
+
+def collaborative_folding(
+    *, user=None, iterations=None, seed=0, quick=False, n=14, k=14.0, lam=0.005, alpha=0.01
+):
+    """Fold a cloth twice with a user, by symmetry preservation (Section V.C).
+
+    The set-up is `collaborative_cloth`. `user=None` is the `ScriptedUser` with
+    `folding_plan`, run through to the hand-off (`quick`: twice the speed, half the pauses);
+    any object with `n_grippers`, `done` and `twists(world)` can take its place. Returns the
+    History; its rows have every gripper, the user's first.
+    """
+    if user is None:
+        pause, speed = (20, 0.006) if quick else (40, 0.003)
+        user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
+    if iterations is None:
+        iterations = 2000  # the user decides when it is over
+    world, task, controller = collaborative_cloth(n, k=k, lam=lam, alpha=alpha)
+    with world:
+        return run(world, task, controller, iterations, seed=seed, user=user)
+
+
+def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
+    """Section V.D: the user's far gripper pulls its corner `pull` metres away from the
+    centre (-x, away from the robot), holds, and comes back; its near gripper stays."""
+    half = size / 2
+    near, far = [-half, -half, height], [-half, half, height]
+    return [
+        ("wait", pause // 2),
+        ("move", np.array([near, [-half - pull, half, height]])),
+        ("wait", pause),
+        ("move", np.array([near, far])),
+        ("wait", pause),
+    ]
+
+
+def stretching_compensation(
+    *, correction=True, iterations=None, seed=0, quick=False, n=14, k=14.0, lam=0.005, alpha=0.01
+):
+    """The user pulls the cloth past what it allows (Section V.D, Fig. 8).
+
+    The set-up of `collaborative_cloth`, with the same symmetry task; the user follows
+    `stretching_plan`. With the correction (Algorithm 1) the robot's far
+    gripper gives way toward the centre instead of mirroring the pull; `correction=False`
+    leaves Algorithm 1 out, and the cloth overstretches. History.stretch is the largest
+    strain. The whole plan takes 200 iterations, a few seconds: `quick` changes nothing.
+    """
+    user = ScriptedUser(stretching_plan(), speed=0.003)
+    if iterations is None:
+        iterations = 2000
+    world, task, controller = collaborative_cloth(
+        n, k=k, lam=lam, alpha=alpha, correction=correction
+    )
+    with world:
+        return run(world, task, controller, iterations, seed=seed, user=user)
