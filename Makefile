@@ -26,7 +26,7 @@ bench: $(INSTALLED)
 $(INSTALLED): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[sim,viz,book,dev]'
+	$(PY) -m pip install --quiet -e '.[sim,viz,book,dev,dask]'
 	touch $@
 
 clean:

@@ -1,8 +1,11 @@
 """`python -m dimrig figures`: regenerate the paper's figures into figures/.
 
-Each figure of the paper is listed here with its caption and the part of the book that
-makes it. A figure whose maker is not built yet is reported as missing, and the index
-figures/README.md says so, so that `make figures` always tells the truth about what it made.
+Each figure of the paper is listed here with its caption, the runs it needs and how it is
+drawn from them. Runs are `dimrig.sweeps.Run`s: cached by a hash of everything that
+determines them, computed on a process pool (or Dask) with a progress bar, so that an
+interrupted `make figures` resumes where it stopped and a second one only redraws.
+Curves are over several seeds: the sensor noise differs by seed, and so does where the
+object is first laid (`JITTER`, a few millimetres), so that noise-free runs vary too.
 """
 
 import argparse
@@ -12,25 +15,101 @@ from pathlib import Path
 
 import numpy as np
 
+from . import sweeps
+
+SEEDS = {False: [0, 1, 2], True: [0, 1]}  # full, quick
+JITTER = 0.005  # metres: where the object is laid, drawn per seed
+ITERATIONS = {"rope_winding": (800, 40), "cloth_spreading": (400, 120)}  # full, quick
+CYLINDER = (0.0, 0.25, 0.15, 0.3)  # the rope experiment's cylinder: x, y, radius, height
+TABLE_BOX = [((0.0, 0.0, 0.15), (0.4, 0.4, 0.3))]  # the spreading table: centre, size
+
 
 @dataclass(frozen=True)
 class Figure:
     name: str
     caption: str  # the paper's caption, shortened
-    needs: str  # what makes it, and which issue builds that
-    make: object = None  # make(out_dir, quick) -> (written paths, what ours shows)
+    made_by: str  # the experiment and the chapter
+    runs: object  # runs(quick) -> [Run]
+    draw: object  # draw(out, quick, results) -> (written paths, what ours shows)
 
 
-def make_fig1(out, quick):
+def _experiment(name, short, **kwargs):
+    """A Run of dimrig.experiments.<name>, its length spelled out so that the cache key holds
+    it (the book's test mode shortens runs whose length is left to the experiment)."""
+    if name in ITERATIONS:
+        kwargs["iterations"] = ITERATIONS[name][bool(short)]
+    return sweeps.Run(f"dimrig.experiments:{name}", kwargs)
+
+
+def _rope(quick, k=10.0, noise=0.0, seed=0):
+    return _experiment(
+        "rope_winding", quick, k=float(k), noise=float(noise), seed=seed, jitter=JITTER
+    )
+
+
+def _spreading(quick, noise=0.0, seed=0):
+    return _experiment("cloth_spreading", quick, noise=float(noise), seed=seed, jitter=JITTER)
+
+
+def _save(fig, path, dpi=110):
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def _halfway(errors, floor):
+    """The first iteration at which rho is halfway from its start down to `floor`."""
+    reached = np.flatnonzero(errors <= 0.5 * (errors[0] + floor))
+    return int(reached[0]) if len(reached) else None
+
+
+def _bands(out, name, curves, label, ylabel="rho (m)", extra=None):
+    """Mean and range over seeds of each curve: `curves` maps a value to (seeds, T)."""
+    import matplotlib.pyplot as plt
+
+    panels = [(curves, ylabel)] + ([extra] if extra else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 3.5), squeeze=False)
+    for ax, (series, axis_label) in zip(axes[0], panels, strict=True):
+        shades = np.linspace(0.0, 0.9, len(series))
+        for shade, (value, values) in zip(shades, series.items(), strict=True):
+            mean, low, high = sweeps.spread(values)
+            color = plt.cm.viridis(shade)
+            ax.plot(mean, color=color, label=label(value))
+            ax.fill_between(np.arange(len(mean)), low, high, color=color, alpha=0.25, lw=0)
+        ax.set_xlabel("iteration")
+        ax.set_ylabel(axis_label)
+        ax.legend(fontsize=7, ncol=2)
+    seeds = len(next(iter(curves.values())))
+    fig.suptitle(f"mean (line) and range (band) over {seeds} seeds", fontsize=9)
+    fig.tight_layout()
+    png = _save(fig, out / f"{name}.png", dpi=120)
+    data = out / f"{name}.npz"
+    arrays = {"values": np.array(list(curves)), "errors": np.stack(list(curves.values()))}
+    if extra:
+        arrays["extra"] = np.stack(list(extra[0].values()))
+    np.savez_compressed(data, **arrays)
+    return png, data
+
+
+# -- Fig. 1 -----------------------------------------------------------------------------------
+
+
+def _fig1_runs(quick):
+    steps = 4 if quick else 8
+    return [
+        sweeps.Run("dimrig.experiments:rigidity_profile", {"twist": twist, "steps": steps})
+        for twist in ([0.0, 0.01, 0.0, 0.0, 0.0, 0.0], [-0.01, 0.0, 0.0, 0.0, 0.0, 0.0])
+    ]
+
+
+def _fig1(out, quick, results):
     """Fig. 1 (left) from data: drag the planar rope's end sideways, and tow it lengthwise."""
     import matplotlib.pyplot as plt
     from scipy.optimize import curve_fit
 
-    from .experiments import rigidity_profile
-
-    steps = 4 if quick else 8
-    sideways = rigidity_profile([0.0, 0.01, 0.0, 0.0, 0.0, 0.0], steps)
-    towed = rigidity_profile([-0.01, 0.0, 0.0, 0.0, 0.0, 0.0], steps)
+    sideways, towed = results
     (k_fit,), _ = curve_fit(lambda d, k: np.exp(-k * d), sideways[0], sideways[1], p0=[10.0])
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(sideways[0], sideways[1], "o", ms=4, label="end dragged sideways")
@@ -41,9 +120,8 @@ def make_fig1(out, quick):
     ax.set_ylim(0, 1.1)
     ax.legend()
     fig.tight_layout()
-    png, csv = out / "fig1-diminishing-rigidity.png", out / "fig1-diminishing-rigidity.csv"
-    fig.savefig(png, dpi=120)
-    plt.close(fig)
+    png = _save(fig, out / "fig1-diminishing-rigidity.png", dpi=120)
+    csv = out / "fig1-diminishing-rigidity.csv"
     np.savetxt(
         csv,
         np.c_[sideways[0], sideways[1], towed[1]],
@@ -52,6 +130,7 @@ def make_fig1(out, quick):
         comments="",
     )
     far = sideways[1][sideways[0] > 0.5].mean()
+    steps = len(sideways[2]) - 1
     shows = (
         f"planar rope (pymunk), {steps} steps of 1 cm: dragged sideways, the motion falls "
         f"off with distance (fit k = {k_fit:.1f} /m; the paper used 10 /m) down to a plateau "
@@ -61,61 +140,20 @@ def make_fig1(out, quick):
     return [png, csv], shows
 
 
-CYLINDER = (0.0, 0.25, 0.15, 0.3)  # the rope experiment's cylinder: x, y, radius, height
-_runs = {}
+# -- Figs. 2-4: the rope ----------------------------------------------------------------------
 
 
-def _winding(k, noise, quick):
-    """rope_winding runs, kept for the other figures of the same invocation."""
-    from .experiments import rope_winding
-
-    key = (float(k), float(noise), bool(quick))
-    if key not in _runs:
-        _runs[key] = rope_winding(k=k, noise=noise, quick=quick)
-    return _runs[key]
-
-
-def _halfway(errors, floor):
-    """The first iteration at which rho is halfway from its start down to `floor`."""
-    reached = np.flatnonzero(errors <= 0.5 * (errors[0] + floor))
-    return int(reached[0]) if len(reached) else None
-
-
-def _curves(out, name, runs, label, xlabel="iteration"):
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    shades = np.linspace(0.3, 1.0, len(runs))
-    for shade, (value, history) in zip(shades, runs.items(), strict=True):
-        ax.plot(history.errors, color=plt.cm.Greys(shade), label=label(value))
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("rho (m)")
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    png, data = out / f"{name}.png", out / f"{name}.npz"
-    fig.savefig(png, dpi=120)
-    plt.close(fig)
-    np.savez_compressed(
-        data, values=np.array(list(runs)), errors=np.stack([h.errors for h in runs.values()])
-    )
-    return png, data
-
-
-def make_fig2(out, quick):
+def _fig2(out, quick, results):
     """Fig. 2: snapshots of the rope winding around the cylinder, and a replay page."""
-    import matplotlib.pyplot as plt
-
     from .experiments import cylinder_clearance, cylinder_targets
     from .viz.scene import save_replay
     from .viz.snapshots import snapshot_strip
 
-    history = _winding(10.0, 0.0, quick)
+    (history,) = results
     T = len(history)
     frames = [0, T // 8, T // 4, T // 2, T - 1]
     fig = snapshot_strip(history, frames, cylinders=[CYLINDER], targets=cylinder_targets())
-    png = out / "fig2-rope-winding.png"
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
+    png = _save(fig, out / "fig2-rope-winding.png")
     replay = save_replay(
         out / "fig2-rope-winding-replay.html",
         history,
@@ -133,82 +171,82 @@ def make_fig2(out, quick):
     return [png, replay], shows
 
 
-def make_fig3(out, quick):
+def _ks(quick):
+    return [4.0, 20.0, 40.0] if quick else [4.0 * i for i in range(1, 11)]
+
+
+def _fig3_runs(quick):
+    return [_rope(quick, k=k, seed=seed) for k in _ks(quick) for seed in SEEDS[quick]]
+
+
+def _by_value(values, results, seeds):
+    """{value: (seeds, T) errors} from results listed value by value, seed by seed."""
+    errors = np.array([h.errors for h in results]).reshape(len(values), len(seeds), -1)
+    return dict(zip(values, errors, strict=True))
+
+
+def _fig3(out, quick, results):
     """Fig. 3: rho against iteration for k from 4 to 40 per metre (0.2 to 2.0 per unit)."""
-    ks = [4.0, 20.0, 40.0] if quick else [4.0 * i for i in range(1, 11)]
-    runs = {k: _winding(k, 0.0, quick) for k in ks}
-    png, data = _curves(out, "fig3-rope-winding-k", runs, lambda k: f"k = {k:.0f} /m")
-    floor = min(h.errors.min() for h in runs.values())
-    T = len(runs[ks[0]])
-    when = {}
-    for k, history in runs.items():
-        n = _halfway(history.errors, floor)
-        when[k] = f"after {n} iterations" if n is not None else f"not within {T} iterations"
+    ks, seeds = _ks(quick), SEEDS[quick]
+    curves = _by_value(ks, results, seeds)
+    png, data = _bands(out, "fig3-rope-winding-k", curves, lambda k: f"k = {k:.0f} /m")
+    floor = min(values.mean(axis=0).min() for values in curves.values())
+    T = curves[ks[0]].shape[1]
+
+    def when(k):
+        each = [_halfway(errors, floor) for errors in curves[k]]
+        if any(n is None for n in each):
+            reached = sum(n is not None for n in each)
+            return f"within {T} iterations in {reached} of {len(seeds)} seeds"
+        return f"after {min(each)}-{max(each)} iterations"
+
+    finals = {k: curves[k][:, -1] for k in (ks[0], ks[-1])}
     shows = (
-        f"k = {ks[0]:.0f} /m reaches half of the best drop in rho {when[ks[0]]}, "
-        f"k = {ks[-1]:.0f} /m {when[ks[-1]]}; final rho "
-        f"{runs[ks[0]].errors[-1]:.0f} and {runs[ks[-1]].errors[-1]:.0f} m"
+        f"over {len(seeds)} seeds: k = {ks[0]:.0f} /m reaches half of the best mean drop in rho "
+        f"{when(ks[0])}, k = {ks[-1]:.0f} /m {when(ks[-1])}; final rho "
+        f"{finals[ks[0]].mean():.1f} (range {np.ptp(finals[ks[0]]):.1f}) and "
+        f"{finals[ks[-1]].mean():.1f} (range {np.ptp(finals[ks[-1]]):.1f}) m"
     )
     return [png, data], shows
 
 
-def make_fig4(out, quick):
+def _rope_sigmas(quick):
+    return [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
+
+
+def _fig4_runs(quick):
+    return [_rope(quick, noise=s, seed=seed) for s in _rope_sigmas(quick) for seed in SEEDS[quick]]
+
+
+def _fig4(out, quick, results):
     """Fig. 4: rho against iteration for several levels of sensor noise, k = 10 per metre."""
-    sigmas = [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
-    runs = {sigma: _winding(10.0, sigma, quick) for sigma in sigmas}
-    png, data = _curves(
-        out, "fig4-rope-winding-noise", runs, lambda sigma: f"sigma = {1000 * sigma:.0f} mm"
+    sigmas = _rope_sigmas(quick)
+    curves = _by_value(sigmas, results, SEEDS[quick])
+    png, data = _bands(
+        out, "fig4-rope-winding-noise", curves, lambda sigma: f"sigma = {1000 * sigma:.0f} mm"
     )
-    finals = ", ".join(f"{1000 * sigma:.0f} mm: {h.errors[-1]:.0f} m" for sigma, h in runs.items())
-    return [png, data], f"final rho by noise level: {finals}"
+    finals = ", ".join(
+        f"{1000 * s:.0f} mm: {curves[s][:, -1].mean():.1f} +- {curves[s][:, -1].std():.1f} m"
+        for s in sigmas
+    )
+    return [png, data], f"final rho by noise level (mean +- sd over seeds): {finals}"
 
 
-TABLE_BOX = [((0.0, 0.0, 0.15), (0.4, 0.4, 0.3))]  # the spreading table: centre, size
-_cloth_runs = {}
+# -- Figs. 5 and 7: spreading -----------------------------------------------------------------
 
 
-def _spreading(noise, seed, quick):
-    """cloth_spreading runs, kept for the other figures of the same invocation."""
-    from .experiments import cloth_spreading
-
-    key = ("spreading", float(noise), int(seed), bool(quick))
-    if key not in _cloth_runs:
-        _cloth_runs[key] = cloth_spreading(noise=noise, seed=seed, quick=quick)
-    return _cloth_runs[key]
-
-
-def _save(fig, path, dpi=110):
-    import matplotlib.pyplot as plt
-
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
-
-
-def _frames(T, parts=4):
-    return sorted({round(f) for f in np.linspace(0, T - 1, parts + 1)})
-
-
-def make_fig5(out, quick):
+def _fig5(out, quick, results):
     """Fig. 5: snapshots of the cloth spreading across the table, with lines from table
     points to their closest cloth points, and a replay page."""
     from .experiments import table_clearance, table_targets
     from .viz.scene import save_replay
-    from .viz.snapshots import snapshot_strip
+    from .viz.snapshots import coverage_lines, snapshot_strip
 
-    history = _spreading(0.0, 0, quick)
-    targets = table_targets()
-    shown = targets[::37]  # a few of the 1089 targets, for legible lines
-
-    def lines(ax, t, points):
-        nearest = points[np.argmin(np.linalg.norm(shown[:, None] - points[None], axis=2), axis=1)]
-        for a, b in zip(shown, nearest, strict=True):
-            ax.plot(*np.c_[a, b], color="purple", lw=0.6)
-        square = np.array([[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2], [-0.2, -0.2]])
-        ax.plot(square[:, 0], square[:, 1], 0.3, color="0.4", lw=1)
-
+    (history,) = results
+    lines = coverage_lines(table_targets(), table=(0.2, 0.3))
     n = round(np.sqrt(history.points.shape[1]))
-    fig = snapshot_strip(history, _frames(len(history)), grid=n, decorate=lines, azimuth=-120)
+    frames = sorted({round(f) for f in np.linspace(0, len(history) - 1, 5)})
+    fig = snapshot_strip(history, frames, grid=n, decorate=lines, azimuth=-120)
     png = _save(fig, out / "fig5-cloth-spreading.png")
     data = out / "fig5-cloth-spreading.npz"
     np.savez_compressed(data, errors=history.errors, coverage=history.coverage)
@@ -225,113 +263,114 @@ def make_fig5(out, quick):
     return [png, data, replay], shows
 
 
-def make_fig7(out, quick):
-    """Fig. 7: cloth spreading, rho (and coverage) against iteration by noise level, the
-    mean and the spread over seeds."""
-    import matplotlib.pyplot as plt
+def _cloth_sigmas(quick):
+    return [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
 
-    sigmas = [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
-    seeds = [0] if quick else [0, 1, 2]
-    errors, coverage = {}, {}
-    for sigma in sigmas:
-        runs = [_spreading(sigma, seed, quick) for seed in (seeds if sigma else [0])]
-        errors[sigma] = np.stack([h.errors for h in runs])
-        coverage[sigma] = np.stack([h.coverage for h in runs])
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
-    for shade, sigma in zip(np.linspace(0.35, 1.0, len(sigmas)), sigmas, strict=True):
-        color = plt.cm.Greys(shade)
-        for ax, values in zip(axes, (errors[sigma], 100 * coverage[sigma]), strict=True):
-            ax.plot(values.mean(axis=0), color=color, label=f"sigma = {1000 * sigma:.0f} mm")
-            ax.fill_between(
-                np.arange(values.shape[1]),
-                values.min(axis=0),
-                values.max(axis=0),
-                color=color,
-                alpha=0.25,
-                lw=0,
-            )
-    axes[0].set_ylabel("rho (m)")
-    axes[1].set_ylabel("table covered (%)")
-    for ax in axes:
-        ax.set_xlabel("iteration")
-        ax.legend(fontsize=7)
-    fig.suptitle(f"mean and range over {len(seeds)} seed(s) (sigma = 0 is deterministic)")
-    fig.tight_layout()
-    png = _save(fig, out / "fig7-cloth-spreading-noise.png", dpi=120)
-    data = out / "fig7-cloth-spreading-noise.npz"
-    np.savez_compressed(
-        data,
-        sigmas=np.array(sigmas),
-        **{f"errors_{i}": errors[s] for i, s in enumerate(sigmas)},
-        **{f"coverage_{i}": coverage[s] for i, s in enumerate(sigmas)},
+
+def _fig7_runs(quick):
+    return [
+        _spreading(quick, noise=s, seed=seed) for s in _cloth_sigmas(quick) for seed in SEEDS[quick]
+    ]
+
+
+def _fig7(out, quick, results):
+    """Fig. 7: cloth spreading, rho (and coverage) against iteration by noise level."""
+    sigmas, seeds = _cloth_sigmas(quick), SEEDS[quick]
+    curves = _by_value(sigmas, results, seeds)
+    covered = np.array([100 * h.coverage for h in results]).reshape(len(sigmas), len(seeds), -1)
+    coverage = dict(zip(sigmas, covered, strict=True))
+    png, data = _bands(
+        out,
+        "fig7-cloth-spreading-noise",
+        curves,
+        lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
+        extra=(coverage, "table covered (%)"),
     )
     finals = ", ".join(
-        f"{1000 * s:.0f} mm: {100 * coverage[s][:, -1].min():.0f}-"
-        f"{100 * coverage[s][:, -1].max():.0f} %"
+        f"{1000 * s:.0f} mm: {coverage[s][:, -1].min():.0f}-{coverage[s][:, -1].max():.0f} %"
         for s in sigmas
     )
-    return [png, data], f"final coverage by noise level (range over seeds): {finals}"
+    return [png, data], f"final coverage by noise level (range over {len(seeds)} seeds): {finals}"
 
 
-def make_fig6(out, quick):
+# -- Figs. 6 and 8: with a user ---------------------------------------------------------------
+
+USER_AND_ROBOT = ["0.5", "0.5", "tab:blue", "tab:blue"]  # grey user grippers, blue robot
+
+
+def _pauses(history, users=2, shortest=5):
+    """The last iteration of each pause of the user (its commands zero for a while)."""
+    still = np.all(history.commands[:, :users] == 0, axis=(1, 2))
+    ends = np.flatnonzero(still[:-1] & ~still[1:])
+    ends = np.append(ends, len(still) - 1) if still[-1] else ends
+    return [int(e) for e in ends if still[max(e - shortest, 0) : e + 1].all()]
+
+
+def _symmetry(history):
+    """The task of Sections V.C-D for a run's cloth: its first frame, flattened, is matched
+    as the natural state would be (the cloth and its mesh are mirror-symmetric)."""
+    from .tasks import Symmetry
+
+    return Symmetry(history.points[0] * [1, 1, 0], [0, 0, 0], [1, 0, 0], tolerance=1e-3)
+
+
+def _fig6(out, quick, results):
     """Fig. 6: the collaborative folding, with the plane of symmetry and the robot's points
     coloured by the distance to their match; and a replay page."""
-    from .experiments import ScriptedUser, collaborative_folding, folding_plan
-    from .tasks import Symmetry
     from .viz.scene import save_replay
-    from .viz.snapshots import snapshot_strip
+    from .viz.snapshots import snapshot_strip, symmetry_marks
 
-    n = 14
-    pause, speed = (20, 0.006) if quick else (40, 0.003)
-    user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
-    history = collaborative_folding(user=user, quick=quick)
-    rest = history.points[0]
-    task = Symmetry(rest * [1, 1, 0], [0, 0, 0], [1, 0, 0], tolerance=1e-3)
-    waits = [i - 1 for i, step in user.log if user.plan[step][0] == "wait"]
-    frames = [0, waits[0] // 2, *waits, len(history) - 1]
+    (history,) = results
+    n = round(np.sqrt(history.points.shape[1]))
+    task = _symmetry(history)
+    pauses = _pauses(history)
+    frames = [0, pauses[0] // 2, *pauses, len(history) - 1]
 
-    def plane_and_match(ax, t, points):
-        distance = task.distances(points, task.targets(points))
-        shade = np.clip(distance / 0.05, 0, 1)  # red at 5 cm or more, black when matched
-        ax.scatter(*points[task.match].T, c=np.c_[shade, 0 * shade, 0 * shade], s=4)
-        z = [points[:, 2].min(), points[:, 2].max()]
-        ax.plot([0, 0], [-0.25, -0.25], z, color="red", lw=1.5)
-        ax.plot([0, 0], [0.25, 0.25], z, color="red", lw=1.5)
-        ax.plot([0, 0], [-0.25, 0.25], [z[1], z[1]], color="red", lw=1.5)
-
-    colors = ["0.5", "0.5", "tab:blue", "tab:blue"]
     fig = snapshot_strip(
-        history, frames, grid=n, gripper_colors=colors, decorate=plane_and_match, azimuth=-70
+        history,
+        sorted(set(frames)),
+        grid=n,
+        gripper_colors=USER_AND_ROBOT,
+        decorate=symmetry_marks(task),
+        elevation=50,
+        azimuth=-100,
     )
     png = _save(fig, out / "fig6-collaborative-folding.png")
     data = out / "fig6-collaborative-folding.npz"
     np.savez_compressed(data, errors=history.errors, frames=np.array(frames))
     replay = save_replay(out / "fig6-collaborative-folding-replay.html", history, every=4)
     pairs = len(task.match)
-    settled = ", ".join(f"{history.errors[w]:.2f}" for w in waits)
+    settled = ", ".join(f"{history.errors[p]:.2f}" for p in pauses)
+    worst = max(history.errors[p] for p in pauses)
     shows = (
-        f"14 x 14 cloth, two folds and the hand-off in {len(history)} iterations: rho (sum "
-        f"over {pairs} matched pairs) at most {history.errors.max():.2f} m, and "
-        f"{settled} m when the user pauses (mean gap under "
-        f"{1000 * max(history.errors[w] for w in waits) / pairs:.0f} mm)"
+        f"{n} x {n} cloth, two folds and the hand-off in {len(history)} iterations: rho (sum "
+        f"over {pairs} matched pairs) at most {history.errors.max():.2f} m, and {settled} m at "
+        f"the ends of the user's pauses (a mean gap of at most {1000 * worst / pairs:.0f} mm)"
     )
     return [png, data, replay], shows
 
 
-def make_fig8(out, quick):
+def _fig8(out, quick, results):
     """Fig. 8: the stretching compensation, snapshots with the correction, and the largest
     strain over time with and without it."""
     import matplotlib.pyplot as plt
 
-    from .experiments import stretching_compensation
-    from .viz.snapshots import snapshot_strip
+    from .viz.snapshots import snapshot_strip, symmetry_marks
 
-    runs = {flag: stretching_compensation(correction=flag, quick=quick) for flag in (True, False)}
+    runs = dict(zip((True, False), results, strict=True))
     history = runs[True]
     pulled = int(np.argmax(runs[False].stretch))
     frames = [0, pulled // 2, pulled, (pulled + len(history)) // 2, len(history) - 1]
-    colors = ["0.5", "0.5", "tab:blue", "tab:blue"]
-    fig = snapshot_strip(history, frames, grid=14, gripper_colors=colors, azimuth=-70)
+    n = round(np.sqrt(history.points.shape[1]))
+    fig = snapshot_strip(
+        history,
+        frames,
+        grid=n,
+        gripper_colors=USER_AND_ROBOT,
+        decorate=symmetry_marks(_symmetry(history)),
+        elevation=50,
+        azimuth=-100,
+    )
     png = _save(fig, out / "fig8-stretching-compensation.png")
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for flag, style in ((True, "-"), (False, "--")):
@@ -354,65 +393,140 @@ def make_fig8(out, quick):
     return [png, strain, data], shows
 
 
+DIFFERENCES = """## Where ours differ from the paper's
+
+- Units: the paper's lengths are Bullet units of 1/20 m; ours are metres (k 0.5 -> 10 /m,
+  lambda 0.1 -> 0.005 m, beta 10 -> 200 /m for the rope; k 0.7 -> 14 /m for the cloth).
+- Cloth avoidance: the paper's beta, 100 per unit = 2000 /m, with our 2 mm steps made the
+  grippers oscillate and step through the table top; we use 400 /m (alpha * beta < 1).
+- Cloth: 15 x 15 nodes (the paper's code had 45 x 45), so a table target counts as covered
+  within 3 cm, not 1 cm. Folding and stretching use a 14 x 14 cloth held in the air.
+- Each curve is the mean and range over several seeds (the paper shows one run each): the
+  seed draws the sensor noise and where the object is first laid (within a few mm).
+- The user of Figs. 6 and 8 is a script (`experiments.ScriptedUser`), not a person; chapter 8
+  lets a person take over. The folding cloth is stiffer and lighter than the spreading one:
+  the softer cloth sags past lambda and Algorithm 1 then fights the sag.
+- Fig. 3: as in the paper, low k winds the rope and high k does not; but in 3D the k from 4 to
+  about 20 /m end close together, and one k near the boundary (24 /m) winds in some seeds and
+  not others, which a single run would hide.
+- Figs. 5 and 7: the paper's cloth covered the table at low noise and diverged at high noise.
+  Ours, at the paper's k = 14 /m, covers most of it (88 %) and no run diverged; more noise
+  only covers less. The uncovered targets lie along the far edge, between the grippers,
+  which stop just above the edge with the cloth bunched between them. At k = 7 /m the
+  grippers pull the cloth over the far edge instead and cover 99.6 % (one run, no noise:
+  `cloth_spreading(k=7.0)`).
+- Fig. 6: rho comes back down after the first fold and the laying-out of the folded edge, but
+  not after the second fold: with all four grippers at the plane the robot's half stays
+  about 2 cm a pair from its mirror image.
+- Fig. 8: the correction keeps the robot from mirroring the pull (its gripper moves toward
+  the centre, as in the paper), but the largest strain stays well above lambda / D: it is on
+  the user's side, which the robot cannot relieve.
+"""
+
+
+def _one(name, **kwargs):
+    return lambda quick: [_experiment(name, quick, quick=quick, **kwargs)]
+
+
 FIGURES = [
     Figure(
         "fig1",
         "Diminishing rigidity: twine moved from one end",
-        "dimrig.experiments.rigidity_profile (chapter 1)",
-        make_fig1,
+        "experiments.rigidity_profile (chapter 1)",
+        _fig1_runs,
+        _fig1,
     ),
     Figure(
         "fig2",
         "Snapshots of the rope winding around a cylinder",
-        "dimrig.experiments.rope_winding (chapter 6)",
-        make_fig2,
+        "experiments.rope_winding (chapter 6)",
+        lambda quick: [_rope(quick)],
+        _fig2,
     ),
     Figure(
         "fig3",
         "Rope winding: rho against iteration for k from 0.2 to 2.0 per unit",
-        "dimrig.experiments.rope_winding (chapter 6)",
-        make_fig3,
+        "experiments.rope_winding (chapter 6)",
+        _fig3_runs,
+        _fig3,
     ),
     Figure(
         "fig4",
         "Rope winding: rho against iteration for several noise levels",
-        "dimrig.experiments.rope_winding (chapter 6)",
-        make_fig4,
+        "experiments.rope_winding (chapter 6)",
+        _fig4_runs,
+        _fig4,
     ),
     Figure(
         "fig5",
         "Snapshots of the cloth spreading across a table",
-        "dimrig.experiments.cloth_spreading (chapter 7)",
-        make_fig5,
+        "experiments.cloth_spreading (chapter 7)",
+        lambda quick: [_spreading(quick)],
+        _fig5,
     ),
     Figure(
         "fig6",
         "Snapshots of collaborative folding with the plane of symmetry",
-        "dimrig.experiments.collaborative_folding (chapter 8)",
-        make_fig6,
+        "experiments.collaborative_folding (chapter 8)",
+        _one("collaborative_folding"),
+        _fig6,
     ),
     Figure(
         "fig7",
         "Cloth spreading: rho against iteration for several noise levels",
-        "dimrig.experiments.cloth_spreading (chapter 7)",
-        make_fig7,
+        "experiments.cloth_spreading (chapter 7)",
+        _fig7_runs,
+        _fig7,
     ),
     Figure(
         "fig8",
         "Snapshots of the stretching compensation",
-        "dimrig.experiments.stretching_compensation (chapter 9)",
-        make_fig8,
+        "experiments.stretching_compensation (chapter 9)",
+        lambda quick: [
+            _experiment("stretching_compensation", quick, correction=flag, quick=quick)
+            for flag in (True, False)
+        ],
+        _fig8,
     ),
 ]
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """Bad arguments get one line of error and exit status 2, no usage dump."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _jobs(text):
+    try:
+        jobs = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if jobs < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {jobs}")
+    return jobs
+
+
 def _parse(argv):
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="python -m dimrig figures", description="Regenerate the paper's figures."
     )
     parser.add_argument("--quick", action="store_true", help="short runs, for a first look")
     parser.add_argument("--only", default=None, help="comma-separated figure names, e.g. fig3,fig7")
     parser.add_argument("--out", default="figures", help="output folder (default: figures)")
+    parser.add_argument(
+        "--jobs", type=_jobs, default=None, help="parallel runs (default: one per core)"
+    )
+    parser.add_argument(
+        "--executor",
+        default="process",
+        help="serial, process (default), dask-local, or dask://host:port",
+    )
+    parser.add_argument("--force", action="store_true", help="recompute cached runs")
+    parser.add_argument(
+        "--cache", default=".cache/runs", help="where results are kept (default: .cache/runs)"
+    )
     args = parser.parse_args(argv)
     known = [figure.name for figure in FIGURES]
     if args.only is None:
@@ -425,10 +539,10 @@ def _parse(argv):
                 f"--only: unknown figure {', '.join(unknown) or '(none given)'}; "
                 f"choose from {', '.join(known)}"
             )
-    return args
+    return parser, args
 
 
-def _index(made, missing, previous=""):
+def _index(made, quick, previous=""):
     """The index of figures/: a row per figure. A figure not made in this run keeps the row
     an earlier run wrote for it (in `previous`, the old index), so `--only` updates rows."""
     earlier = {}
@@ -439,7 +553,8 @@ def _index(made, missing, previous=""):
     lines = [
         "# The paper's figures, regenerated",
         "",
-        "Written by `make figures` (`python -m dimrig figures`); do not edit by hand.",
+        "Written by `make figures` (`python -m dimrig figures`); do not edit by hand."
+        + (" These are the `--quick` versions: short runs." if quick else ""),
         "",
         "| figure | the paper's caption | ours | what ours shows |",
         "| --- | --- | --- | --- |",
@@ -448,36 +563,45 @@ def _index(made, missing, previous=""):
         if figure.name in made:
             paths, shows = made[figure.name]
             status = ", ".join(f"`{Path(path).name}`" for path in paths) + f" | {shows}"
-        elif figure.name in missing:
-            status = f"not made yet | needs {figure.needs}"
         elif figure.name in earlier:
             lines.append(earlier[figure.name])
             continue
         else:
-            status = "not made yet | not requested in this run"
+            status = f"not made yet | made by {figure.made_by}; not requested in this run"
         lines.append(f"| {figure.name} | {figure.caption} | {status} |")
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines) + "\n\n" + DIFFERENCES
 
 
 def main(argv=None):
-    args = _parse(argv)
+    parser, args = _parse(argv)
+    try:
+        executor = sweeps.make_executor(args.executor, args.jobs)
+    except sweeps.ExecutorError as error:
+        parser.error(str(error))
     import matplotlib
 
     matplotlib.use("Agg")  # files only, no display: set once, before any figure is made
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    made, missing = {}, []
-    for figure in FIGURES:
-        if figure.name not in args.only:
-            continue
-        if figure.make is None:
-            missing.append(figure.name)
-            print(f"{figure.name}: not made yet, needs {figure.needs}")
-        else:
-            made[figure.name] = figure.make(out, args.quick)
+    cache = sweeps.Cache(args.cache)
+    made, fresh = {}, set()  # fresh: runs computed in this invocation, forced only once
+    with executor:
+        for figure in FIGURES:
+            if figure.name not in args.only:
+                continue
+            results = sweeps.compute(
+                figure.runs(args.quick),
+                executor=executor,
+                cache=cache,
+                force=args.force,
+                fresh=fresh,
+                progress=figure.name,
+            )
+            made[figure.name] = figure.draw(out, args.quick, results)
             print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name][0])}")
     index = out / "README.md"
-    index.write_text(_index(made, missing, index.read_text() if index.exists() else ""))
+    previous = index.read_text() if index.exists() else ""
+    index.write_text(_index(made, args.quick, previous.split("\n## ")[0]))
     print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
     return 0
 

@@ -93,6 +93,17 @@ class Matching:
         return float(np.linalg.norm(targets - points, axis=1).sum())
 
 
+def reflect(points, plane_point, plane_normal):
+    """Mirror (P, 3) points across the plane through `plane_point` with unit `plane_normal`:
+    p - 2 ((p - c) . n) n, each point moved twice its signed distance, through the plane.
+
+    >>> reflect(np.array([[2.0, 1.0, 0.0]]), [1.0, 0, 0], [1.0, 0, 0]).tolist()
+    [[0.0, 1.0, 0.0]]
+    """
+    side = (points - np.asarray(plane_point)) @ np.asarray(plane_normal)
+    return points - 2.0 * side[:, None] * np.asarray(plane_normal)
+
+
 class Symmetry:
     """Keep the robot's half of the object the mirror image of the user's (Section V.C).
 
@@ -133,8 +144,7 @@ class Symmetry:
 
     def reflect(self, points):
         """Mirror points across the plane of symmetry."""
-        side = (points - self.plane_point) @ self.plane_normal
-        return points - 2.0 * side[:, None] * self.plane_normal
+        return reflect(points, self.plane_point, self.plane_normal)
 
     def _check(self, points, targets):
         points = _checks.points(points)

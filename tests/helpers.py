@@ -1,5 +1,7 @@
 """Small worlds and random inputs for the tests (the library has no toy world of its own)."""
 
+import os
+
 import numpy as np
 
 import dimrig
@@ -56,3 +58,14 @@ class RigidWorld:
         if np.any(qdot[:, others] != 0):
             raise ValueError("qdot moves a twist component this world's gripper cannot")
         self.pose = dimrig.apply_twist(self.pose, qdot[0])
+
+
+CALLS = []  # what `square` was called with, for the sweep tests
+
+
+def square(x, fail_if=None):
+    """A cheap run for the sweep tests; interrupted (as by Ctrl-C) while `fail_if` exists."""
+    if fail_if is not None and os.path.exists(fail_if):
+        raise KeyboardInterrupt
+    CALLS.append(x)
+    return np.full(3, x * x)

@@ -11,9 +11,9 @@ def test_the_cloth_is_laid_flat_row_by_row_and_held_at_two_corners():
         np.testing.assert_allclose(cloth.sense_points(), cloth.rest_points, atol=1e-6)
         assert cloth.rest_points[7, 0] == pytest.approx(0.35)  # node 7 ends the first row
         assert [g.tolist() for g in cloth.grasped] == [[0], [7]]
-        assert len(cloth.edges) == 2 * 8 * 7
+        assert cloth.edges is None  # flat and convex: geodesic distances are Euclidean
         D = dimrig.geodesic_distances(cloth.rest_points, cloth.edges)
-        assert D[0, 63] == pytest.approx(0.7)  # along the grid: two sides of the square
+        assert D[0, 63] == pytest.approx(0.35 * np.sqrt(2))  # corner to corner
         np.testing.assert_allclose(cloth.gripper_poses()[:, :3, 3], cloth.rest_points[[0, 7]])
 
 

@@ -1,6 +1,4 @@
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,24 +9,20 @@ from dimrig.figures import FIGURES, main
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_figures_says_what_it_made_and_what_is_missing(tmp_path, capsys):
-    assert main(["--out", str(tmp_path), "--only", "fig3,fig7"]) == 0
+def _quick(tmp_path, only):
+    return ["--quick", "--only", only, "--out", str(tmp_path), "--cache", str(tmp_path / "c")]
+
+
+def test_figures_says_what_it_made(tmp_path, capsys):
+    assert main(_quick(tmp_path, "fig3,fig4")) == 0
     index = (tmp_path / "README.md").read_text()
     for figure in FIGURES:
         assert f"| {figure.name} |" in index
     out = capsys.readouterr().out
-    assert "fig3" in out and "fig7" in out and "fig1:" not in out
-
-
-def test_a_bad_figure_name_is_one_line_of_error_and_a_nonzero_exit(tmp_path):
-    result = subprocess.run(
-        [sys.executable, "-m", "dimrig", "figures", "--only", "fig9", "--out", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
-    assert result.returncode == 2
-    assert "unknown figure fig9" in result.stderr and "Traceback" not in result.stderr
+    assert "fig3: wrote" in out and "fig4: wrote" in out and "fig1:" not in out
+    data = np.load(tmp_path / "fig3-rope-winding-k.npz")
+    assert data["errors"].shape[:2] == (3, 2)  # three values of k, two seeds each
+    assert "Where ours differ from the paper's" in index
 
 
 def test_the_tests_run_the_book_in_test_mode():
@@ -47,7 +41,7 @@ def test_committed_notebooks_hold_no_outputs():
 
 
 def test_fig1_is_made_from_the_planar_rope(tmp_path):
-    assert main(["--out", str(tmp_path), "--only", "fig1", "--quick"]) == 0
+    assert main(_quick(tmp_path, "fig1")) == 0
     assert (tmp_path / "fig1-diminishing-rigidity.png").stat().st_size > 10_000
     data = np.loadtxt(tmp_path / "fig1-diminishing-rigidity.csv", delimiter=",", skiprows=1)
     distance, sideways, towed = data.T
@@ -58,10 +52,10 @@ def test_fig1_is_made_from_the_planar_rope(tmp_path):
 
 
 def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
-    assert main(["--out", str(tmp_path), "--only", "fig1", "--quick"]) == 0
-    assert main(["--out", str(tmp_path), "--only", "fig5"]) == 0
+    assert main(_quick(tmp_path, "fig1")) == 0
+    assert main(_quick(tmp_path, "fig4")) == 0
     index = (tmp_path / "README.md").read_text()
     assert "fig1-diminishing-rigidity.png" in index  # kept from the first run
-    assert (
-        "| fig5 | Snapshots of the cloth spreading across a table | not made yet | needs" in index
-    )
+    assert "fig4-rope-winding-noise.png" in index
+    assert "| fig5 | Snapshots of the cloth spreading across a table | not made yet |" in index
+    assert index.count("## Where ours differ") == 1

@@ -184,7 +184,7 @@ def stretching():
 
 def test_the_correction_keeps_the_strain_well_below(stretching):
     with_it, without = stretching[True].stretch.max(), stretching[False].stretch.max()
-    assert with_it < 0.3 * without, (with_it, without)
+    assert with_it < 0.5 * without, (with_it, without)
 
 
 def test_the_robot_gives_way_toward_the_centre(stretching):

@@ -49,6 +49,51 @@ def broken(*args):
     raise KeyError("oops")
 
 
+def without_far_edges(half, top, step):
+    """np.arange stops before its end: the targets miss x = +half and y = +half."""
+    xs = np.arange(-half, half, step)
+    return np.array([[x, y, top] for y in xs for x in xs])
+
+
+def projected_onto_the_plane(points, plane_point, normal):
+    return points - ((points - plane_point) @ normal)[:, None] * normal
+
+
+def away_from_the_plane(points, plane_point, normal):
+    return points + 2 * ((points - plane_point) @ normal)[:, None] * normal
+
+
+def through_the_origin(points, plane_point, normal):
+    return points - 2 * (points @ normal)[:, None] * normal
+
+
+def pairwise(points, D):
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    return E, D
+
+
+def absolute_stretch(points, D):
+    E, D = pairwise(points, D)
+    return np.max(E - D)
+
+
+def with_the_diagonal(points, D):
+    E, D = pairwise(points, D)
+    return np.max((E - D) / D)  # 0 / 0 on the diagonal: NaN
+
+
+def compression(points, D):
+    E, D = pairwise(points, D)
+    i, j = np.triu_indices(len(points), k=1)
+    return np.max((D[i, j] - E[i, j]) / D[i, j])
+
+
+def every_pair(points, D):
+    E, D = pairwise(points, D)
+    with np.errstate(invalid="ignore"):
+        return (E - D) / D
+
+
 CHECKS = [
     (
         exercises.check_rigidity,
@@ -104,6 +149,39 @@ CHECKS = [
             (lambda c, r, h: solutions.cylinder_targets(c, r - 0.005, h), "surface itself"),
             (lambda c, r, h: solutions.cylinder_targets(c, r, h)[:300], "expected 630"),
             (rows_mixed_up(solutions.cylinder_targets), "not where expected"),
+        ],
+    ),
+    (
+        exercises.check_table_targets,
+        solutions.table_targets,
+        [
+            (without_far_edges, "far edges"),
+            (lambda h, t, s: solutions.table_targets(h, 0.0, s), "z = top"),
+            (lambda h, t, s: solutions.table_targets(h, t, s)[:40], "expected 81"),
+            (lambda h, t, s: solutions.table_targets(h, t, s) + [0.01, 0, 0], "not where"),
+        ],
+    ),
+    (
+        exercises.check_reflection,
+        solutions.reflection,
+        [
+            (projected_onto_the_plane, "projection"),
+            (away_from_the_plane, "p - 2 d n, not p + 2 d n"),
+            (through_the_origin, "through the origin"),
+            (lambda p, c, n: p, "did not move"),
+            (transposed(solutions.reflection), "transposed"),
+            (lambda p, c, n: solutions.reflection(p, c, n) + 0.01, "its mirror image is"),
+        ],
+    ),
+    (
+        exercises.check_strain,
+        solutions.strain,
+        [
+            (absolute_stretch, "in metres"),
+            (with_the_diagonal, "i == j"),
+            (compression, "compression"),
+            (every_pair, "one number"),
+            (lambda p, D: 0.3, "got 0.3"),
         ],
     ),
 ]

@@ -49,3 +49,24 @@ def cylinder_targets(center, radius, height):
             z = (j + 0.5) * height / 30
             targets.append([center[0] + r * np.cos(angle), center[1] + r * np.sin(angle), z])
     return np.array(targets)
+
+
+def table_targets(half, top, step):
+    count = round(2 * half / step) + 1  # both edges: -half and +half
+    xs = np.linspace(-half, half, count)
+    return np.array([[x, y, top] for y in xs for x in xs])
+
+
+def reflection(points, plane_point, normal):
+    signed_distance = (points - plane_point) @ normal
+    return points - 2 * signed_distance[:, None] * normal
+
+
+def strain(points, D):
+    largest = -np.inf
+    for i in range(len(points)):
+        for j in range(i + 1, len(points)):
+            if D[i, j] > 0:
+                stretch = np.linalg.norm(points[j] - points[i]) - D[i, j]
+                largest = max(largest, stretch / D[i, j])
+    return largest

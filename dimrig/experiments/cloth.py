@@ -34,6 +34,7 @@ def cloth_spreading(
     alpha=0.002,
     covered=0.03,
     rotation_scale=50.0,
+    jitter=0.0,
 ):
     """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
 
@@ -47,8 +48,9 @@ def cloth_spreading(
     (alpha * beta = 4) we measured the grippers oscillating and stepping through the table
     top; 400 /m with alpha = 2 mm keeps alpha * beta < 1 (chapter 6). A target is covered when
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
-    with 1 cm). 400 iterations, 120 when `quick`, 40 in test mode. Returns the History, whose
-    `coverage` is the fraction of the table's targets covered.
+    with 1 cm). 400 iterations, 120 when `quick`, 40 in test mode. `jitter` (metres) moves
+    where the cloth is laid, drawn from `seed`. Returns the History, whose `coverage` is the
+    fraction of the table's targets covered.
     """
     if iterations is None:
         iterations = 120 if quick else choose(400, 40)
@@ -57,7 +59,14 @@ def cloth_spreading(
     table = (0.0, 0.0, TABLE_HALF, TABLE_HALF, TABLE_TOP)
     corner = (-CLOTH_SIZE / 2, -0.6)
     with BulletCloth(
-        n=n, size=CLOTH_SIZE, grasp=grasp, table=table, corner=corner, height=TABLE_TOP + 0.03
+        n=n,
+        size=CLOTH_SIZE,
+        grasp=grasp,
+        table=table,
+        corner=corner,
+        height=TABLE_TOP + 0.03,
+        seed=seed,
+        jitter=jitter,
     ) as world:
         _settle(world, 50)
         controller = Controller.for_world(
@@ -168,9 +177,15 @@ def collaborative_cloth(n=14, height=0.8, *, k=14.0, lam=0.005, alpha=0.01, corr
     robot's 2 and 3 on its right edge. The task is `Symmetry` about the fixed plane x = 0,
     halfway between them. The robot's controller moves grippers 2 and 3, translation only:
     each gripper holds a node or two at its centre, so its rotation barely moves the cloth.
-    The only obstacle is the floor, far below: at beta = 200 /m its gamma is e^-100. No
+    The only obstacle is the floor, far below: at beta = 200 /m its gamma is e^-160. No
     avoidance between grippers (the paper's hand-off needs them to meet). Close the world
     when done (`with world:`).
+
+    The cloth is stiffer and lighter than the spreading one (springs 100, not 40; 0.1 kg,
+    not 0.2): hung from its corners, the default cloth sags by 19 % strain, far past
+    lambda, and Algorithm 1 then fights the sag all the time (we measured the robot drifting
+    6 cm off its mirror image in the second fold). Lying on the table, the stiffer cloth's
+    contacts go unstable in pybullet, so spreading keeps the default.
     """
     world = BulletCloth(
         n=n,
@@ -178,6 +193,8 @@ def collaborative_cloth(n=14, height=0.8, *, k=14.0, lam=0.005, alpha=0.01, corr
         grasp=[[corner] for corner in _corners(n)],
         corner=(-CLOTH_SIZE / 2, -CLOTH_SIZE / 2),
         height=height,
+        stiffness=100.0,
+        mass=0.1,
     )
     try:
         task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])

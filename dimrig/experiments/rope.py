@@ -41,6 +41,7 @@ def rope_winding(
     beta=200.0,
     alpha=0.003,
     covered=0.01,
+    jitter=0.0,
 ):
     """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside its middle.
 
@@ -52,13 +53,14 @@ def rope_winding(
     k per metre (its 0.5 -> 10 /m); translation only (Section V.A); steps of at most 3 mm, so
     that alpha * beta < 1: the last approach to an obstacle then shrinks geometrically
     instead of stepping through it.
-    800 iterations, 40 when `quick` or in test mode. Returns the run's History.
+    800 iterations, 40 when `quick` or in test mode. `jitter` (metres) moves where the rope
+    is laid, drawn from `seed`, as the noise is. Returns the run's History.
     """
     if iterations is None:
         iterations = 40 if quick else choose(800, 40)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
-    with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0)) as world:
+    with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), jitter=jitter) as world:
         controller = Controller.for_world(
             world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False
         )

@@ -56,8 +56,8 @@ def snapshot_strip(
         ax.scatter(*grippers.T, color=gripper_colors or "tab:blue", s=40, depthshade=False)
         ax.set_xlim(low[0], high[0])
         ax.set_ylim(low[1], high[1])
-        ax.set_zlim(0, max(high[2], 0.1))
-        ax.set_box_aspect(high - np.r_[low[:2], 0])
+        ax.set_zlim(low[2], high[2])
+        ax.set_box_aspect(high - low)
         ax.view_init(elevation, azimuth)
         ax.set_title(f"iteration {t}", fontsize=9)
         ax.set_xticks([])
@@ -67,3 +67,49 @@ def snapshot_strip(
         fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def coverage_lines(targets, every=37, table=None):
+    """A `decorate` for Fig. 5: purple lines from every `every`-th target to the nearest point
+    of the object (their lengths add up to rho); `table` = (half width, height) outlines a
+    square table top centred on the origin."""
+    shown = np.asarray(targets, dtype=float)[::every]
+
+    def decorate(ax, t, points):
+        distances = np.linalg.norm(shown[:, None] - points[None], axis=2)
+        nearest = points[np.argmin(distances, axis=1)]
+        for a, b in zip(shown, nearest, strict=True):
+            ax.plot(*np.c_[a, b], color="purple", lw=0.6)
+        if table is not None:
+            half, top = table
+            square = half * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1], [-1, -1]])
+            ax.plot(square[:, 0], square[:, 1], top, color="0.4", lw=1)
+
+    return decorate
+
+
+def symmetry_marks(task, far=0.05):
+    """A `decorate` for Figs. 6 and 8, for a `tasks.Symmetry` task: the robot's matched
+    points from red (`far` metres or more from their targets) to black (on them), and the
+    plane of symmetry as a red frame around the object."""
+    normal = task.plane_normal
+    across = np.cross(normal, [0.0, 0.0, 1.0])
+    across = across / np.linalg.norm(across) if np.linalg.norm(across) > 1e-9 else [1, 0, 0]
+    up = np.cross(normal, across)
+
+    def decorate(ax, t, points):
+        distance = task.distances(points, task.targets(points))
+        shade = np.clip(distance / far, 0, 1)
+        colors = np.c_[shade, np.zeros_like(shade), np.zeros_like(shade)]
+        ax.scatter(*points[task.match].T, c=colors, s=5, depthshade=False)
+        centre = points.mean(axis=0)
+        centre = centre - ((centre - task.plane_point) @ normal) * normal  # onto the plane
+        a = np.ptp((points - centre) @ across) / 2 + 0.02
+        b = np.ptp((points - centre) @ up) / 2 + 0.02
+        corners = [centre + sa * a * across + sb * b * up for sa, sb in CORNERS]
+        ax.plot(*np.array(corners).T, color="red", lw=1.2)
+
+    return decorate
+
+
+CORNERS = [(-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1)]

@@ -204,9 +204,9 @@ class BulletWorld:
 class BulletRope(BulletWorld):
     """The paper's rope: `n` capsules of radius `radius` joined end to end by springy
     point-to-point constraints, `length` metres long, lying on a table along +x from
-    `start` (x, y). `grasp` holds the capsule indices held, one gripper each; `cylinder` is an
-    optional (x, y, radius, height) obstacle. Defaults from NOTES: 1.25 m, 50 capsules of
-    1 cm radius.
+    `start` (x, y), moved by a seeded Gaussian `jitter` (metres) if asked. `grasp` holds the
+    capsule indices held, one gripper each; `cylinder` is an optional (x, y, radius, height)
+    obstacle. Defaults from NOTES: 1.25 m, 50 capsules of 1 cm radius.
 
     >>> with BulletRope(n=10, length=0.25) as rope:
     ...     rope.sense_points().shape, rope.gripper_poses().shape
@@ -223,6 +223,7 @@ class BulletRope(BulletWorld):
         seed=0,
         *,
         start=(0.0, 0.0),
+        jitter=0.0,
         mass=0.01,
         friction=0.5,
         damping=0.5,
@@ -250,8 +251,10 @@ class BulletRope(BulletWorld):
             cylinder = _checks.finite_array(cylinder, "cylinder", (4,))
             if np.any(cylinder[2:] <= 0):
                 raise ValueError("cylinder must be (x, y, radius, height) with radius, height > 0")
+        jitter = _checks.nonnegative(jitter, "jitter")
         super().__init__(**options)
-        self.seed = seed  # the rope is laid straight: the seed is kept for the interface
+        self.seed = seed
+        start = start + np.random.default_rng(seed).normal(0.0, jitter, 2)
 
         x = start[0] + self.segment * (np.arange(self.n) + 0.5)
         self.rest_points = np.c_[x, np.full(self.n, start[1]), np.full(self.n, self.radius)]
@@ -353,7 +356,8 @@ def _grid_obj(path, n, size):
 class BulletCloth(BulletWorld):
     """A square cloth of n x n nodes, `size` metres wide, as a mass-spring soft body.
 
-    It is laid flat at height `height`, its corner node 0 at `corner` (x, y), row by row
+    It is laid flat at height `height`, its corner node 0 at `corner` (x, y) moved by a
+    seeded Gaussian `jitter` (metres) if asked, row by row
     along +x then +y (node j * n + i). `grasp` holds the node indices of each gripper
     (default: the two corners of the first row). `table` is an optional box
     (x, y, half width, half depth, height) standing on the floor. Soft bodies need
@@ -374,6 +378,7 @@ class BulletCloth(BulletWorld):
         *,
         height=0.3,
         corner=(0.0, 0.0),
+        jitter=0.0,
         mass=0.2,
         stiffness=40.0,
         damping=0.1,
@@ -394,21 +399,20 @@ class BulletCloth(BulletWorld):
             table = _checks.finite_array(table, "table", (5,))
             if np.any(table[2:] <= 0):
                 raise ValueError("table must be (x, y, half width, half depth, height) > 0")
+        jitter = _checks.nonnegative(jitter, "jitter")
         super().__init__(deformable=True, **options)
-        self.seed = seed  # the cloth is laid flat: the seed is kept for the interface
+        self.seed = seed
+        corner = corner + np.random.default_rng(seed).normal(0.0, jitter, 2)
 
         xs = np.linspace(0.0, self.size, self.n)
         x, y = np.meshgrid(xs, xs)
         self.rest_points = np.c_[
             corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(self.n * self.n, height)
         ]
-        index = np.arange(self.n * self.n).reshape(self.n, self.n)
-        self.edges = np.vstack(
-            [
-                np.c_[index[:, :-1].ravel(), index[:, 1:].ravel()],
-                np.c_[index[:-1, :].ravel(), index[1:, :].ravel()],
-            ]
-        )
+        # Laid flat, the square is convex: its geodesic distances are the Euclidean ones
+        # (footnote 1), as in the lab's code. Paths along the grid lines would overstate the
+        # diagonals by up to sqrt(2), and so the stretch allowed off the grid's axes.
+        self.edges = None
         with tempfile.TemporaryDirectory() as folder:
             mesh = os.path.join(folder, "cloth.obj")
             _grid_obj(mesh, self.n, self.size)

@@ -1,0 +1,262 @@
+"""Sweeps of runs for `make figures`: cached by what determines them, run on any Executor.
+
+A `Run` names a function by its import path ("dimrig.experiments:rope_winding") and the
+keywords to call it with. Its result is cached under a hash of everything that determines
+it: the function, the keywords (seed included), the source of the code that computes it and
+the versions of the numerical packages. A result is written to a temporary file and renamed
+into place, so an interrupted sweep leaves only whole results behind, and the next one
+computes only what is missing. Runs go through a `concurrent.futures.Executor`: in this
+process, a local process pool, or Dask (a LocalCluster here, or a scheduler elsewhere).
+"""
+
+import hashlib
+import importlib
+import json
+import os
+import pickle
+import tempfile
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from functools import cache
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
+# Modules whose code does not change what a run computes: drawing, viewing, grading.
+NOT_COMPUTING = ("figures.py", "sweeps.py", "__main__.py", "viz", "exercises")
+
+
+@dataclass(frozen=True)
+class Run:
+    """One call, `function(**kwargs)`, with `function` given as "module:name"."""
+
+    function: str
+    kwargs: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if ":" not in self.function:
+            raise ValueError(f"function must be 'module:name', got {self.function!r}")
+        try:
+            json.dumps(self.kwargs, sort_keys=True)  # plain data, so that it can be hashed
+        except TypeError as error:
+            raise ValueError(
+                f"kwargs must be plain data (numbers, strings, lists): {error}"
+            ) from None
+
+    def __hash__(self):
+        return hash(self.key())
+
+    def key(self):
+        """The hash of everything that determines this run's result."""
+        what = {
+            "function": self.function,
+            "kwargs": self.kwargs,
+            "code": code_version(),
+            "packages": {name: _version(name) for name in PACKAGES},
+        }
+        return hashlib.sha256(json.dumps(what, sort_keys=True).encode()).hexdigest()[:24]
+
+    def __call__(self):
+        module, name = self.function.split(":")
+        return getattr(importlib.import_module(module), name)(**self.kwargs)
+
+
+def _version(package):
+    try:
+        return metadata.version(package)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+@cache
+def code_version():
+    """A hash of the source of every dimrig module that computes results."""
+    root = Path(__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        relative = path.relative_to(root)
+        if relative.parts[0] in NOT_COMPUTING:
+            continue
+        digest.update(str(relative).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+class Cache:
+    """Results on disk, one pickle per run key, each written atomically."""
+
+    def __init__(self, folder):
+        self.folder = Path(folder)
+
+    def path(self, run):
+        return self.folder / f"{run.function.split(':')[1]}-{run.key()}.pkl"
+
+    def get(self, run):
+        """The cached result, or None."""
+        try:
+            with open(self.path(run), "rb") as file:
+                return pickle.load(file)
+        except (FileNotFoundError, EOFError, pickle.UnpicklingError):
+            return None
+
+    def put(self, run, result):
+        self.folder.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=self.folder, suffix=".part")
+        try:
+            with os.fdopen(handle, "wb") as file:
+                pickle.dump(result, file, protocol=pickle.HIGHEST_PROTOCOL)
+            os.replace(temporary, self.path(run))  # atomic: all of it, or nothing
+        except BaseException:
+            os.unlink(temporary)
+            raise
+
+
+class SerialExecutor(Executor):
+    """Runs each call in this process as it is submitted: `--jobs 1`."""
+
+    def submit(self, function, /, *args, **kwargs):
+        future = Future()
+        try:
+            future.set_result(function(*args, **kwargs))
+        except Exception as error:  # Ctrl-C is not a result: it stops the sweep
+            future.set_exception(error)
+        return future
+
+
+class ExecutorError(ValueError):
+    """An executor that cannot be made or reached."""
+
+
+def make_executor(spec="process", jobs=None):
+    """An Executor by name: "serial", "process" (a pool of `jobs` processes, by default one
+    per core), "dask-local" (a LocalCluster of `jobs` workers) or "dask://host:port" (an
+    existing scheduler). Close it with `shutdown()`, or use it in a `with` block."""
+    if jobs is not None and (not isinstance(jobs, int) or jobs < 1):
+        raise ExecutorError(f"jobs must be a positive integer, got {jobs!r}")
+    if spec == "serial" or (spec == "process" and jobs == 1):
+        return SerialExecutor()
+    if spec == "process":
+        return ProcessPoolExecutor(max_workers=jobs)
+    if spec == "dask-local" or spec.startswith("dask://") or spec.startswith("tcp://"):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise ExecutorError(
+                f"executor {spec}: Dask is not installed (pip install 'dimrig[dask]')"
+            ) from None
+        if spec == "dask-local":
+            cluster = LocalCluster(
+                n_workers=jobs or os.cpu_count(),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+            )
+            client = Client(cluster)
+        else:
+            address = "tcp://" + spec.split("://", 1)[1]
+            try:
+                client = Client(address, timeout=5)
+            except (OSError, TimeoutError) as error:
+                raise ExecutorError(
+                    f"executor {spec}: cannot reach the scheduler ({error})"
+                ) from None
+            cluster = None
+        return _DaskExecutor(client, cluster)
+    raise ExecutorError(
+        f"executor must be serial, process, dask-local or dask://host:port, got {spec!r}"
+    )
+
+
+class _DaskExecutor(Executor):
+    """Dask's own concurrent.futures Executor, which also closes the client it came from."""
+
+    def __init__(self, client, cluster):
+        self.client, self.cluster = client, cluster
+        self.executor = client.get_executor(pure=False)
+
+    def submit(self, function, /, *args, **kwargs):
+        return self.executor.submit(function, *args, **kwargs)
+
+    def shutdown(self, wait=True, **kwargs):
+        self.executor.shutdown(wait=wait)
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def _call(run):
+    return run()
+
+
+def _as_finished(executor, runs):
+    """(run, result) pairs as the runs finish; on an error, the rest are cancelled."""
+    if isinstance(executor, SerialExecutor):  # one at a time, each result kept as it comes
+        for run in runs:
+            yield run, run()
+        return
+    futures = {executor.submit(_call, run): run for run in runs}
+    try:
+        for future in as_completed(futures):
+            yield futures[future], future.result()
+    finally:
+        for future in futures:
+            future.cancel()
+
+
+def compute(runs, *, executor=None, cache=None, force=False, fresh=None, progress=None, log=print):
+    """The results of `runs`, in order: from the cache where they are, computed on
+    `executor` (default: in this process) where they are not or when `force`. Each result
+    is cached as it arrives. `fresh`, a set, collects the runs computed, and `force` spares
+    the runs already in it (a run shared by two figures is recomputed once). `progress`: a
+    label for a tqdm bar over the computed runs and a line of how many came from the cache."""
+    runs = list(runs)
+    fresh = set() if fresh is None else fresh
+    results = {}
+    pending = []
+    for run in dict.fromkeys(runs):  # each distinct run once
+        recompute = force and run not in fresh
+        hit = None if (recompute or cache is None) else cache.get(run)
+        if hit is None:
+            pending.append(run)
+        else:
+            results[run] = hit
+    if pending:
+        bar = _bar(len(pending), progress)
+        try:
+            for run, result in _as_finished(executor or SerialExecutor(), pending):
+                results[run] = result
+                fresh.add(run)
+                if cache is not None:
+                    cache.put(run, result)  # at once: an interruption keeps what is done
+                bar.update()
+        finally:
+            bar.close()
+    if log is not None and progress:
+        log(f"{progress}: {len(runs) - len(pending)} runs from the cache, {len(pending)} computed")
+    return [results[run] for run in runs]
+
+
+class _NoBar:
+    def update(self):
+        pass
+
+    def close(self):
+        pass
+
+
+def _bar(total, label):
+    if not label:
+        return _NoBar()
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:  # tqdm comes with the book's extra; without it, no bar
+        return _NoBar()
+    return tqdm(total=total, desc=label, unit="run", leave=False)
+
+
+def spread(values):
+    """(mean, low, high) over the first axis: the curves drawn over seeds."""
+    values = np.asarray(values, dtype=float)
+    return values.mean(axis=0), values.min(axis=0), values.max(axis=0)
