@@ -12,12 +12,13 @@ The algorithm of Section IV, one function per idea:
 - clamp_step, apply_twist       Algorithm 3, lines 16-19
 - Controller                    the body of Algorithm 3
 - run, History                  Algorithm 3 against a world (dimrig.worlds)
-- tasks.Coverage                the rope-winding and cloth-spreading task
+- tasks.Coverage, tasks.Symmetry the tasks of Section V
+- tuning                        choosing k online, the paper's future work (Section VI)
 
 These modules import numpy and scipy only: the controller never sees a simulator.
 """
 
-from . import tasks
+from . import tasks, tuning
 from .avoidance import avoid_obstacle
 from .controller import Controller
 from .jacobian import geodesic_distances, jacobian, point_jacobian, rigidity
@@ -42,4 +43,5 @@ __all__ = [
     "strain",
     "stretching_correction",
     "tasks",
+    "tuning",
 ]

@@ -46,9 +46,15 @@ def avoid_obstacle(qdot_g, gripper_pose, p_gripper, p_obstacle, beta, *, dofs=No
 
 def _avoid_obstacle(qdot_g, T, p_gripper, p_obstacle, beta, dofs):
     """Eqs. 11-13 on the `dofs` components of one gripper's twist."""
-    away = p_gripper - p_obstacle
-    distance = np.linalg.norm(away)
     J_p = _point_jacobian(T, p_gripper)[:, dofs]
+    return blend_avoidance(qdot_g, J_p, p_gripper - p_obstacle, beta)
+
+
+def blend_avoidance(qdot_g, J_p, away, beta):
+    """Eqs. 11-13 for any command qdot_g that J_p maps to the velocity of the gripper's point
+    nearest the obstacle, `away` = p_gripper - p_obstacle: a gripper's twist, or an arm's
+    joint velocities with J_p chained through the arm's Jacobian (chapter 12)."""
+    distance = np.linalg.norm(away)
     speed = np.linalg.norm(J_p @ qdot_g)
     push = away * (speed / distance) if distance > 0 else np.zeros(3)
     # Eq. 11 rearranged: J+ x + (I - J+ J) q = q + J+ (x - J q), one solve instead of two.

@@ -47,7 +47,7 @@ class Controller:
         correction=True,
     ):
         self.D = _checks.distance_matrix(D)
-        self.k = _checks.nonnegative(k, "k")
+        self._k = _checks.nonnegative(k, "k")
         self.stretch_limits = StretchLimits(self.D, lam)
         self.lam = self.stretch_limits.lam
         self.beta = _checks.nonnegative(beta, "beta")
@@ -83,10 +83,20 @@ class Controller:
     def grasped(self, grasped):
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
         # w and c(i, g) depend only on D, k and the grasp: computed once, used every step.
-        self.weights = _rigidity(self.D, self._grasped, self.k)
+        self.weights = _rigidity(self.D, self._grasped, self._k)
         self.lever_points = (
             closest_grasped(self.D, self._grasped) if self.lever == "grasp" else None
         )
+
+    @property
+    def k(self):
+        """The rigidity rate of Eq. 4; setting it (a tuner does) recomputes the rigidity."""
+        return self._k
+
+    @k.setter
+    def k(self, k):
+        self._k = _checks.nonnegative(k, "k")
+        self.weights = _rigidity(self.D, self._grasped, self._k)
 
     @property
     def n_grippers(self):

@@ -41,14 +41,19 @@ def _experiment(name, short, **kwargs):
     return sweeps.Run(f"dimrig.experiments:{name}", kwargs)
 
 
+def _k(k):
+    return k if isinstance(k, str) else float(k)  # a tuner's name, or a fixed k
+
+
 def _rope(quick, k=10.0, noise=0.0, seed=0):
+    return _experiment("rope_winding", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER)
+
+
+def _spreading(quick, k=14.0, noise=0.0, seed=0):
+    kwargs = {} if k == 14.0 else {"k": _k(k)}  # the paper's k: the runs of Figs. 5 and 7
     return _experiment(
-        "rope_winding", quick, k=float(k), noise=float(noise), seed=seed, jitter=JITTER
+        "cloth_spreading", quick, noise=float(noise), seed=seed, jitter=JITTER, **kwargs
     )
-
-
-def _spreading(quick, noise=0.0, seed=0):
-    return _experiment("cloth_spreading", quick, noise=float(noise), seed=seed, jitter=JITTER)
 
 
 def _save(fig, path, dpi=110):
@@ -424,6 +429,130 @@ DIFFERENCES = """## Where ours differ from the paper's
 """
 
 
+# -- beyond the paper: tuning k online (chapter 10) ----------------------------------------
+
+TUNERS = ["fit", "ucb1", "kalman"]
+ROPE_KS = [4.0, 10.0, 40.0]  # Fig. 3's best, the paper's, Fig. 3's worst
+CLOTH_KS = [3.5, 7.0, 14.0, 28.0]  # around the paper's 14 /m
+
+
+def _tuning_runs(quick):
+    seeds = SEEDS[quick]
+    rope = [_rope(quick, k=k, seed=s) for k in ROPE_KS + TUNERS for s in seeds]
+    cloth = [_spreading(quick, k=k, seed=s) for k in CLOTH_KS + TUNERS for s in seeds]
+    return rope + cloth
+
+
+def _label(k):
+    return f"k = {k:g} /m" if not isinstance(k, str) else f"tuned: {k}"
+
+
+def _ext1(out, quick, results):
+    """Tuning k online against fixed k, on rope winding and cloth spreading."""
+    import matplotlib.pyplot as plt
+
+    seeds = SEEDS[quick]
+    methods = {"rope": ROPE_KS + TUNERS, "cloth": CLOTH_KS + TUNERS}
+    split = len(methods["rope"]) * len(seeds)
+    runs = {"rope": results[:split], "cloth": results[split:]}
+    fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
+    rows, arrays = [], {}
+    for ax, (task, keys) in zip(axes, methods.items(), strict=True):
+        histories = np.array(runs[task], dtype=object).reshape(len(keys), len(seeds))
+        for i, (key, group) in enumerate(zip(keys, histories, strict=True)):
+            values = np.stack([h.errors for h in group])
+            mean, low, high = sweeps.spread(values)
+            style = "-" if isinstance(key, str) else "--"
+            color = plt.cm.tab10(i)
+            ax.plot(mean, style, color=color, label=_label(key))
+            ax.fill_between(np.arange(len(mean)), low, high, color=color, alpha=0.2, lw=0)
+            arrays[f"{task}_{key}_errors"] = values
+            arrays[f"{task}_{key}_k"] = np.stack([h.k for h in group])
+            final = values[:, -1]
+            rows.append((task, key, final.mean(), np.ptp(final), np.mean([h.k for h in group])))
+        ax.set(xlabel="iteration", ylabel="rho (m)", title=f"{task}: fixed k (dashed), tuned")
+        ax.legend(fontsize=7, ncol=2)
+    fig.suptitle(f"mean and range over {len(seeds)} seeds", fontsize=9)
+    fig.tight_layout()
+    png = _save(fig, out / "ext1-k-tuning.png", dpi=120)
+    data = out / "ext1-k-tuning.npz"
+    np.savez_compressed(data, **arrays)
+    table = out / "ext1-k-tuning.csv"
+    with open(table, "w") as file:
+        file.write("task,k,final_rho_mean_m,final_rho_range_m,mean_k_used\n")
+        for task, key, mean, spread, k_used in rows:
+            file.write(f"{task},{key},{mean:.2f},{spread:.2f},{k_used:.2f}\n")
+
+    def best(task, tuned):
+        pool = [r for r in rows if r[0] == task and isinstance(r[1], str) == tuned]
+        return min(pool, key=lambda r: r[2])
+
+    parts = []
+    for task in methods:
+        fixed, tuned = best(task, False), best(task, True)
+        parts.append(
+            f"{task}: best fixed k = {fixed[1]:g} /m ends at rho {fixed[2]:.1f} m, the best "
+            f"tuner ({tuned[1]}, mean k {tuned[4]:.1f}) at {tuned[2]:.1f} m"
+        )
+    return [png, data, table], "; ".join(parts) + " (all rows in the csv)"
+
+
+# -- beyond the paper: the finite-difference Jacobian (chapter 11) --------------------------
+
+FD_SIZES = {False: [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2], True: [1e-4, 3e-3, 3e-2]}
+
+
+def _fd_runs(quick):
+    return [
+        sweeps.Run(
+            "dimrig.experiments:finite_difference_study",
+            {"which": which, "sizes": FD_SIZES[quick], "history": 3 if quick else 10, "seed": s},
+        )
+        for which in ("rope", "cloth")
+        for s in SEEDS[quick]
+    ]
+
+
+def _ext2(out, quick, results):
+    """The finite-difference Jacobian's prediction error against its perturbation size, beside
+    the diminishing-rigidity Jacobian's, and the cost of each."""
+    import matplotlib.pyplot as plt
+
+    sizes = np.array(FD_SIZES[quick])
+    seeds = len(SEEDS[quick])
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    lines, arrays = [], {"sizes": sizes}
+    for i, which in enumerate(("rope", "cloth")):
+        studies = results[i * seeds : (i + 1) * seeds]
+        fd = np.array([study["fd"] for study in studies])
+        rigidity = np.array([study["rigidity"] for study in studies])
+        mean, low, high = sweeps.spread(fd)
+        color = plt.cm.tab10(i)
+        ax.plot(sizes, mean, "o-", color=color, label=f"{which}: finite differences")
+        ax.fill_between(sizes, low, high, color=color, alpha=0.2, lw=0)
+        ax.axhline(rigidity.mean(), color=color, ls="--", label=f"{which}: diminishing rigidity")
+        seconds = np.mean([c["seconds"] for study in studies for c in study["cost"]])
+        steps = studies[0]["cost"][0]["steps"]
+        dr_seconds = np.mean([study["rigidity_seconds"] for study in studies])
+        arrays[f"{which}_fd"], arrays[f"{which}_rigidity"] = fd, rigidity
+        best = sizes[int(np.argmin(mean))]
+        lines.append(
+            f"{which}: finite differences err {mean.min():.2f} at best (h = {1000 * best:g} mm), "
+            f"{mean.max():.2f} at worst, against {rigidity.mean():.2f} for diminishing rigidity; "
+            f"one finite-difference J costs {steps} simulation steps, {seconds:.1f} s, against "
+            f"{1000 * dr_seconds:.2f} ms"
+        )
+    ax.set(xscale="log", xlabel="perturbation h (m)", ylabel="relative prediction error")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=7)
+    ax.set_title(f"mean and range over {seeds} seeds", fontsize=9)
+    fig.tight_layout()
+    png = _save(fig, out / "ext2-finite-difference.png", dpi=120)
+    data = out / "ext2-finite-difference.npz"
+    np.savez_compressed(data, **arrays)
+    return [png, data], "; ".join(lines)
+
+
 def _one(name, **kwargs):
     return lambda quick: [_experiment(name, quick, quick=quick, **kwargs)]
 
@@ -488,6 +617,20 @@ FIGURES = [
         ],
         _fig8,
     ),
+    Figure(
+        "ext1",
+        "(not in the paper) Tuning k online, its future work: rho for fixed and tuned k",
+        "dimrig.tuning with experiments.rope_winding and cloth_spreading (chapter 10)",
+        _tuning_runs,
+        _ext1,
+    ),
+    Figure(
+        "ext2",
+        "(not in the paper) Section IV.A's finite-difference Jacobian, measured",
+        "experiments.finite_difference_study (chapter 11)",
+        _fd_runs,
+        _ext2,
+    ),
 ]
 
 
@@ -548,7 +691,7 @@ def _index(made, quick, previous=""):
     earlier = {}
     for line in previous.splitlines():
         cells = line.split(" | ")
-        if line.startswith("| fig") and len(cells) >= 3:
+        if line.startswith(("| fig", "| ext")) and len(cells) >= 3:
             earlier[cells[0][2:]] = line
     lines = [
         "# The paper's figures, regenerated",

@@ -70,8 +70,13 @@ def rigidity(D, grasped, k):
 
 
 def _rigidity(D, grasped, k):
-    nearest = np.stack([D[:, indices].min(axis=1) for indices in grasped], axis=1)
-    return np.exp(-k * nearest)
+    return np.exp(-k * grasp_distances(D, grasped))
+
+
+def grasp_distances(D, grasped):
+    """(P, G) D[i, c(i, g)]: each point's geodesic distance to gripper g's nearest grasped
+    point, the distance that Eq. 4 discounts."""
+    return np.stack([D[:, indices].min(axis=1) for indices in grasped], axis=1)
 
 
 def jacobian(

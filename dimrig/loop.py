@@ -5,6 +5,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import _checks
+from .tuning import Step
 
 
 @dataclass
@@ -15,7 +16,7 @@ class History:
     (T, P, 3) the true positions; clearance (T, G) each gripper's distance to its nearest
     obstacle (inf where it has none); stretch (T,) the largest (E_ij - D_ij) / D_ij;
     coverage (T,) the fraction of targets covered (NaN for a task without coverage);
-    commands (T, G, 6) the twists the controller sent.
+    commands (T, G, 6) the twists sent; k (T,) the rigidity rate of each command.
     """
 
     errors: np.ndarray
@@ -25,6 +26,7 @@ class History:
     stretch: np.ndarray
     coverage: np.ndarray
     commands: np.ndarray
+    k: np.ndarray
 
     def __len__(self):
         return len(self.errors)
@@ -49,7 +51,7 @@ class History:
             return cls(**{f.name: data[f.name] for f in fields(cls)})
 
 
-def run(world, task, controller, iterations, noise=0.0, seed=0, user=None):
+def run(world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner=None):
     """MainLoop, Algorithm 3: `iterations` passes of sense, plan and move.
 
     Each pass senses the points (line 3) and adds zero-mean Gaussian noise of standard
@@ -66,6 +68,10 @@ def run(world, task, controller, iterations, noise=0.0, seed=0, user=None):
     may also re-grasp (the user places grippers where they choose, as in the paper), and the
     controller learns its own new grasp from `world.grasped`. The run ends early once
     `user.done`. History then holds every gripper's pose, clearance and command.
+
+    A `tuner` (`dimrig.tuning`) chooses k as the run goes: each iteration it is told what the
+    last command did, from the sensed points and the sensed rho (what the controller could
+    know), and the controller takes its k. History.k records the k of every command.
     """
     iterations = _checks.count(iterations, "iterations")
     noise = _checks.nonnegative(noise, "noise")
@@ -84,19 +90,28 @@ def run(world, task, controller, iterations, noise=0.0, seed=0, user=None):
             f"controller's {controller.n_grippers} make {G}"
         )
     rows = {f.name: [] for f in fields(History)}
+    last = None  # (points, poses, twists, rho) of the last command, for the tuner
     for _ in range(iterations):
         if user is not None and user.done:
             break
         if U and not all(map(np.array_equal, world.grasped[U:], controller.grasped)):
             controller.grasped = world.grasped[U:]  # the user re-grasped for both sides
+            last = None  # a command under the old grasp teaches nothing about the new one
         # Copies: a world may hand out a buffer that it later updates in place.
         true_points = np.array(world.sense_points(), dtype=float)
         sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
         poses = np.array(world.gripper_poses(), dtype=float)
         targets = task.targets(sensed)
+        if tuner is not None:
+            sensed_error = task.error(sensed, targets)
+            if last is not None:
+                tuner.observe(Step(*last[:3], sensed, last[3], sensed_error), controller)
+            controller.k = tuner.k
         desired = task.desired(sensed, targets)
         closest = [world.closest(g) for g in range(G)]
         qdot = controller.step(sensed, poses[U:], desired, closest[U:])
+        if tuner is not None:
+            last = (sensed, poses[U:], qdot, sensed_error)
         if U:
             qdot = np.vstack([user.twists(world), qdot])
 
@@ -111,6 +126,7 @@ def run(world, task, controller, iterations, noise=0.0, seed=0, user=None):
         coverage = getattr(task, "coverage", None)
         rows["coverage"].append(np.nan if coverage is None else coverage(true_points, true_targets))
         rows["commands"].append(qdot)
+        rows["k"].append(controller.k)
 
         world.move_grippers(qdot)
     return History(**{name: np.asarray(values, dtype=float) for name, values in rows.items()})

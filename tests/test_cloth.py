@@ -110,6 +110,7 @@ def test_histories_concatenate():
         "stretch": np.zeros(2),
         "coverage": np.zeros(2),
         "commands": np.zeros((2, 1, 6)),
+        "k": np.full(2, 14.0),
     }
     joined = History.concatenate([History(**rows), History(**rows)])
     assert len(joined) == 4 and joined.points.shape == (4, 3, 3)

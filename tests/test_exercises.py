@@ -184,6 +184,37 @@ CHECKS = [
             (lambda p, D: 0.3, "got 0.3"),
         ],
     ),
+    (
+        exercises.check_ucb1_normal_index,
+        solutions.ucb1_normal_index,
+        [
+            (lambda s, q, p, n: s / p, "mean alone"),
+            (lambda s, q, p, n: s / p + np.sqrt(2 * np.log(n) / p), "UCB1's bonus"),
+            (
+                lambda s, q, p, n: s / p + np.sqrt(16 * (q - s**2 / p) / (p - 1) * np.log(n) / p),
+                "ln(n - 1)",
+            ),
+            (lambda s, q, p, n: np.zeros(2), "expected (3,)"),
+        ],
+    ),
+    (
+        exercises.check_finite_difference_column,
+        solutions.finite_difference_column,
+        [
+            (lambda a, b, h: (a - b).ravel(), "divide by h"),
+            (lambda a, b, h: ((a - b) / h).T.ravel(), "point by point"),
+            (lambda a, b, h: ((b - a) / h).ravel(), "sign"),
+        ],
+    ),
+    (
+        exercises.check_chained_jacobian,
+        solutions.chained_jacobian,
+        [
+            (lambda Jo, Ja: Jo[:, :3] @ Ja[:3], "rotation columns"),
+            (lambda Jo, Ja: Ja.T @ Jo.T, "transposed"),
+            (lambda Jo, Ja: Jo @ Ja * 2, "J_object @ J_arm"),
+        ],
+    ),
 ]
 
 

@@ -16,6 +16,7 @@ from ..experiments.cloth import table_targets
 from ..experiments.rope import cylinder_targets
 from ..kinematics import pose_from
 from ..tasks import Coverage, reflect
+from ..tuning import ucb1_normal_index
 
 
 @dataclass
@@ -62,6 +63,14 @@ def _call(exercise, function, args, like=None, hint=""):
             message += f": it looks transposed ({hint})"
         return None, Feedback(exercise, False, [message])
     return result, None
+
+
+def _diagnose(exercise, result, diagnoses):
+    """The Feedback for the first (wrong answer, message) pair that `result` matches."""
+    for wrong, message in diagnoses:
+        if np.shape(wrong) == result.shape and np.allclose(result, wrong, atol=1e-9):
+            return Feedback(exercise, False, [message])
+    return None
 
 
 def check_rigidity(function):
@@ -123,9 +132,8 @@ def check_rotation_block(function):
             "you crossed the rows of R; Eq. 6 uses its columns R[:, n], the gripper's axes",
         ),
     ]
-    for wrong, message in diagnoses:
-        if np.allclose(result, wrong, atol=1e-9):
-            return Feedback(exercise, False, [message])
+    if (named := _diagnose(exercise, result, diagnoses)) is not None:
+        return named
     return Feedback(
         exercise,
         False,
@@ -389,9 +397,8 @@ def check_reflection(function):
         ),
         (points, "the points did not move"),
     ]
-    for wrong, message in diagnoses:
-        if np.allclose(result, wrong, atol=1e-9):
-            return Feedback(exercise, False, [message])
+    if (named := _diagnose(exercise, result, diagnoses)) is not None:
+        return named
     messages = []
     if not np.allclose(_twice(function, result, plane_point, normal), points, atol=1e-9):
         messages.append("reflecting twice should give the points back, and does not")
@@ -454,3 +461,95 @@ def check_strain(function):
     else:
         message = f"the largest strain here is {expected:.3g}, got {value:.4g}"
     return Feedback(exercise, False, [message])
+
+
+def check_ucb1_normal_index(function):
+    """Chapter 10: `function(sums, squares, plays, n)` -> UCB1-Normal's index of each arm
+    (`dimrig.tuning.ucb1_normal_index`)."""
+    exercise = "the UCB1-Normal index (chapter 10)"
+    sums = np.array([2.0, 1.0, -0.5])
+    squares = np.array([2.5, 0.9, 0.4])
+    plays = np.array([4, 2, 3])
+    n = 9
+    expected = ucb1_normal_index(sums, squares, plays, n)
+    result, failure = _call(exercise, function, (sums, squares, plays, n), expected, "one per arm")
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(exercise, True, ["the mean plus a bonus that shrinks as an arm is played"])
+    mean = sums / plays
+    variance = (squares - plays * mean**2) / (plays - 1)
+    diagnoses = [
+        (mean + np.sqrt(16 * variance * np.log(n) / plays), "ln(n - 1), not ln(n)"),
+        (mean + np.sqrt(variance * np.log(n - 1) / plays), "the factor 16 is missing"),
+        (
+            mean + np.sqrt(16 * (squares - plays * mean**2) / plays * np.log(n - 1) / plays),
+            "the sample variance divides by n_j - 1, not n_j",
+        ),
+        (mean, "the mean alone never explores: add the bonus"),
+        (
+            mean + np.sqrt(2 * np.log(n) / plays),
+            "that is UCB1's bonus, for rewards in [0, 1]; UCB1-Normal scales it by the spread",
+        ),
+    ]
+    if (named := _diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(
+        exercise,
+        False,
+        [f"expected {np.round(expected, 4).tolist()}, got {np.round(result, 4).tolist()}"],
+    )
+
+
+def check_finite_difference_column(function):
+    """Chapter 11: `function(after_nudge, after_still, h)` -> column j of the (3P, 6G)
+    finite-difference Jacobian: the points after a command of h along degree of freedom j,
+    less the points after a command of nothing, over h, laid out point by point."""
+    exercise = "a finite-difference column (chapter 11)"
+    rng = np.random.default_rng(11)
+    still = rng.normal(size=(4, 3))
+    nudged = still + rng.normal(scale=0.002, size=(4, 3))
+    h = 0.004
+    expected = ((nudged - still) / h).ravel()
+    result, failure = _call(exercise, function, (nudged, still, h), expected, "rows 3i..3i+2")
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(exercise, True, ["(p(h e_j) - p(0)) / h, rows 3i..3i+2 for point i"])
+    diagnoses = [
+        ((nudged - still).ravel(), "divide by h: the column is a rate, metres per metre"),
+        (
+            ((nudged - still) / h).T.ravel(),
+            "the layout is point by point, x y z of point 0 first (rows 3i..3i+2 are point i): "
+            "ravel the (P, 3) array as it is, not its transpose",
+        ),
+        ((still - nudged).ravel() / h, "the sign is flipped: nudged minus still"),
+    ]
+    if (named := _diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["expected ((after_nudge - after_still) / h).ravel()"])
+
+
+def check_chained_jacobian(function):
+    """Chapter 12: `function(J_object, J_arm)` -> the (3P, n) map from joint velocities to the
+    points' motion: the object's (3P, 6) Jacobian times the arm's (6, n)."""
+    exercise = "the chained Jacobian (chapter 12)"
+    rng = np.random.default_rng(12)
+    J_object = rng.normal(size=(12, 6))
+    J_arm = rng.normal(size=(6, 7))
+    expected = J_object @ J_arm
+    result, failure = _call(exercise, function, (J_object, J_arm), expected, "(3P, n)")
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(exercise, True, ["points per joint = points per twist x twist per joint"])
+    if np.allclose(result, J_object[:, :3] @ J_arm[:3], atol=1e-9):
+        return Feedback(
+            exercise,
+            False,
+            [
+                "the rotation columns count too: each joint also turns the gripper, and turning "
+                "the gripper moves the points (rows 3-5 of the arm's Jacobian)"
+            ],
+        )
+    return Feedback(exercise, False, ["expected J_object @ J_arm"])

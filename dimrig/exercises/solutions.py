@@ -70,3 +70,17 @@ def strain(points, D):
                 stretch = np.linalg.norm(points[j] - points[i]) - D[i, j]
                 largest = max(largest, stretch / D[i, j])
     return largest
+
+
+def ucb1_normal_index(sums, squares, plays, n):
+    mean = sums / plays
+    variance = (squares - plays * mean**2) / (plays - 1)  # the sample variance of each arm
+    return mean + np.sqrt(16 * variance * np.log(n - 1) / plays)
+
+
+def finite_difference_column(after_nudge, after_still, h):
+    return ((after_nudge - after_still) / h).ravel()
+
+
+def chained_jacobian(J_object, J_arm):
+    return J_object @ J_arm

@@ -11,16 +11,20 @@ from .cloth import (
     table_clearance,
     table_targets,
 )
+from .finite_difference import finite_difference_jacobian, finite_difference_study
 from .planar import planar_winding, rigidity_profile, winding_targets
-from .rope import cylinder_clearance, cylinder_targets, rope_winding
+from .rope import arm_winding, cylinder_clearance, cylinder_targets, rope_winding
 
 __all__ = [
     "ScriptedUser",
+    "arm_winding",
     "cloth_spreading",
     "collaborative_cloth",
     "collaborative_folding",
     "cylinder_clearance",
     "cylinder_targets",
+    "finite_difference_jacobian",
+    "finite_difference_study",
     "folding_plan",
     "planar_winding",
     "rigidity_profile",

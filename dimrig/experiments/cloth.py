@@ -6,6 +6,7 @@ import numpy as np
 from .. import Controller, _checks, run
 from ..notebook import choose
 from ..tasks import Coverage, Symmetry
+from ..tuning import tuner
 from ..worlds import BulletCloth
 
 TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (NOTES)
@@ -49,8 +50,9 @@ def cloth_spreading(
     top; 400 /m with alpha = 2 mm keeps alpha * beta < 1 (chapter 6). A target is covered when
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
     with 1 cm). 400 iterations, 120 when `quick`, 40 in test mode. `jitter` (metres) moves
-    where the cloth is laid, drawn from `seed`. Returns the History, whose `coverage` is the
-    fraction of the table's targets covered.
+    where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
+    (`dimrig.tuning`). Returns the History, whose `coverage` is the fraction of the table's
+    targets covered.
     """
     if iterations is None:
         iterations = 120 if quick else choose(400, 40)
@@ -69,16 +71,17 @@ def cloth_spreading(
         jitter=jitter,
     ) as world:
         _settle(world, 50)
+        tuning = tuner(k, seed)
         controller = Controller.for_world(
             world,
-            k=k,
+            k=tuning.k if tuning else k,
             lam=lam,
             beta=beta,
             alpha=alpha,
             rotation=True,
             rotation_scale=rotation_scale,
         )
-        return run(world, task, controller, iterations, noise=noise, seed=seed)
+        return run(world, task, controller, iterations, noise=noise, seed=seed, tuner=tuning)
 
 
 def _settle(world, commands):

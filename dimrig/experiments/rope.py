@@ -2,10 +2,13 @@
 
 import numpy as np
 
-from .. import Controller, run
+from .. import Controller, geodesic_distances, run
+from ..arm import ArmController
 from ..notebook import choose
 from ..tasks import Coverage
+from ..tuning import tuner
 from ..worlds import BulletRope
+from ..worlds.arm import ArmRope
 
 CYLINDER_HEIGHT = 0.3
 ROPE_RADIUS = 0.01
@@ -54,17 +57,19 @@ def rope_winding(
     that alpha * beta < 1: the last approach to an obstacle then shrinks geometrically
     instead of stepping through it.
     800 iterations, 40 when `quick` or in test mode. `jitter` (metres) moves where the rope
-    is laid, drawn from `seed`, as the noise is. Returns the run's History.
+    is laid, drawn from `seed`, as the noise is. `k` may also be a tuner or its name ("fit",
+    "ucb1", "kalman", "auto"; `dimrig.tuning`). Returns the run's History.
     """
     if iterations is None:
         iterations = 40 if quick else choose(800, 40)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
     with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), jitter=jitter) as world:
+        tuning = tuner(k, seed)
         controller = Controller.for_world(
-            world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False
+            world, k=tuning.k if tuning else k, lam=lam, beta=beta, alpha=alpha, rotation=False
         )
-        return run(world, task, controller, iterations, noise=noise, seed=seed)
+        return run(world, task, controller, iterations, noise=noise, seed=seed, tuner=tuning)
 
 
 def cylinder_clearance(
@@ -78,3 +83,37 @@ def cylinder_clearance(
     outside = np.hypot(np.maximum(sideways, 0.0), np.maximum(above, 0.0))
     inside = np.minimum(np.maximum(sideways, above), 0.0)  # negative when inside
     return outside + inside - gripper_radius
+
+
+def arm_winding(
+    *,
+    k=10.0,
+    iterations=None,
+    seed=0,
+    quick=False,
+    lam=0.005,
+    beta=200.0,
+    alpha=0.003,
+    base=(-0.25, -0.3),
+    world=None,
+):
+    """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12):
+    the same task and parameters, commands in joint space (`dimrig.arm.ArmController`).
+    `world` may be an open ArmRope to use instead (and leave open), to inspect afterwards."""
+    if iterations is None:
+        iterations = 40 if quick else choose(800, 40)
+    cylinder = (0.0, 0.25, 0.15, CYLINDER_HEIGHT)
+    task = Coverage(cylinder_targets(), covered=0.01)
+    own = world is None
+    if own:
+        world = ArmRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), base=base)
+    try:
+        D = geodesic_distances(world.rest_points, world.edges)
+        controller = Controller(
+            D, world.grasped, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False
+        )
+        arm = ArmController(controller, world.arm_jacobian, world.joints, world.limits)
+        return run(world, task, arm, iterations, seed=seed)
+    finally:
+        if own:
+            world.close()

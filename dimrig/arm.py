@@ -1,0 +1,101 @@
+"""Algorithm 3 with the gripper on a robot arm (Section III leaves it out; chapter 12).
+
+The object's Jacobian J~ maps the gripper's twist to the points' motion; the arm's Jacobian
+J_a maps joint velocities to that twist. Their product maps joint velocities to the points'
+motion, so Eq. 10 becomes thetadot = (J~ J_a)+ (Pdot + Pdot_s), and Algorithm 2's point
+Jacobian is chained the same way. The robot knows its own kinematics (it is not the object's
+model): the arm's Jacobian, joint angles and limits come from functions the robot provides.
+"""
+
+import numpy as np
+
+from . import _checks
+from .avoidance import blend_avoidance
+from .jacobian import _point_jacobian
+from .solve import _apply_pseudo_inverse
+
+
+class ArmController:
+    """Joint steps for an arm holding the object with one gripper.
+
+    `controller` is a `Controller` for the object (its D, grasp, k, lam, beta, alpha and
+    options); `arm_jacobian()` -> (6, n) the gripper's twist per joint velocity,
+    `joints()` -> (n,) the joint angles, `limits` (n, 2) their bounds. Each step solves the
+    chained Eq. 10 over the joints that can still move: a joint at a limit that the solution
+    would push further is held still and the rest solved again. Then Eqs. 11-13 in joint
+    space, and the clamp: the gripper moves at most alpha, a joint at most `max_joint_step`.
+    """
+
+    dofs = np.array(["joints"])  # what it commands: run() checks the world takes the same
+
+    def __init__(self, controller, arm_jacobian, joints, limits, max_joint_step=0.05):
+        if controller.n_grippers != 1:
+            raise ValueError(f"an arm has one gripper; the controller has {controller.n_grippers}")
+        self.controller = controller
+        self.arm_jacobian = arm_jacobian
+        self.joints = joints
+        self.limits = _checks.finite_array(limits, "limits")
+        if self.limits.ndim != 2 or self.limits.shape[1] != 2:
+            raise ValueError(f"limits must be (n, 2) bounds, got shape {self.limits.shape}")
+        self.max_joint_step = _checks.positive(max_joint_step, "max_joint_step")
+
+    # what run() reads of a controller
+    n_grippers = 1
+
+    @property
+    def stretch_limits(self):
+        return self.controller.stretch_limits
+
+    @property
+    def k(self):
+        return self.controller.k
+
+    @k.setter
+    def k(self, k):
+        self.controller.k = k
+
+    def step(self, points, gripper_poses, desired, closest=None):
+        """(1, n) joint steps: the chained Eq. 10, joint limits, Eqs. 11-13, the clamp."""
+        object_controller = self.controller
+        points, gripper_poses = object_controller._check_state(points, gripper_poses)
+        desired = _checks.finite_array(desired, "desired", points.shape)
+        moving = object_controller.moving
+        J_arm = np.asarray(self.arm_jacobian(), dtype=float)[moving]
+        J = object_controller._jacobian(points, gripper_poses)[:, moving] @ J_arm
+        correction = object_controller.stretch_limits(points) if object_controller.correction else 0
+        target = (desired + correction).ravel()
+        angles = np.asarray(self.joints(), dtype=float)
+        thetadot = self._within_limits(J, target, angles)
+
+        pair = None if closest is None else closest[0]
+        if pair is not None:
+            p_gripper, p_obstacle = np.asarray(pair[0], float), np.asarray(pair[1], float)
+            J_p = _point_jacobian(gripper_poses[0], p_gripper)[:, moving] @ J_arm
+            thetadot = blend_avoidance(
+                thetadot, J_p, p_gripper - p_obstacle, object_controller.beta
+            )
+
+        gripper_step = np.linalg.norm(J_arm @ thetadot)
+        if gripper_step > object_controller.alpha:
+            thetadot *= object_controller.alpha / gripper_step
+        largest = np.abs(thetadot).max()
+        if largest > self.max_joint_step:
+            thetadot *= self.max_joint_step / largest
+        return thetadot[None]
+
+    def _within_limits(self, J, target, angles):
+        """Solve J thetadot = target with the joints held still that are within one joint
+        step of a limit and would move toward it; the rest can then never cross one, since
+        no joint steps more than `max_joint_step`."""
+        near_low = angles - self.limits[:, 0] < self.max_joint_step
+        near_high = self.limits[:, 1] - angles < self.max_joint_step
+        free = np.ones(len(angles), dtype=bool)
+        thetadot = np.zeros(len(angles))
+        for _ in range(len(angles)):
+            thetadot[:] = 0.0
+            thetadot[free] = _apply_pseudo_inverse(J[:, free], target)
+            pushing = free & ((near_low & (thetadot < 0)) | (near_high & (thetadot > 0)))
+            if not pushing.any() or pushing.sum() == free.sum():
+                break
+            free &= ~pushing
+        return thetadot
