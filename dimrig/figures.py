@@ -360,6 +360,7 @@ def _fig8(out, quick, results):
     strain over time with and without it."""
     import matplotlib.pyplot as plt
 
+    from .viz.scene import save_replay
     from .viz.snapshots import snapshot_strip, symmetry_marks
 
     runs = dict(zip((True, False), results, strict=True))
@@ -388,6 +389,7 @@ def _fig8(out, quick, results):
     strain = _save(fig, out / "fig8-stretching-strain.png", dpi=120)
     data = out / "fig8-stretching-compensation.npz"
     np.savez_compressed(data, with_correction=runs[True].stretch, without=runs[False].stretch)
+    replay = save_replay(out / "fig8-stretching-compensation-replay.html", history, every=2)
     x = {flag: runs[flag].gripper_poses[pulled, 3, 0, 3] for flag in runs}
     shows = (
         f"largest strain {100 * runs[True].stretch.max():.0f} % with the correction, "
@@ -395,7 +397,7 @@ def _fig8(out, quick, results):
         f"robot's far gripper is at x = {x[True]:.2f} m with it, {x[False]:.2f} m (the "
         f"mirror image) without; rho back to {runs[True].errors[-1]:.2f} m at the end"
     )
-    return [png, strain, data], shows
+    return [png, strain, data, replay], shows
 
 
 DIFFERENCES = """## Where ours differ from the paper's
