@@ -60,7 +60,8 @@ class ArmController:
         points, gripper_poses = object_controller._check_state(points, gripper_poses)
         desired = _checks.finite_array(desired, "desired", points.shape)
         moving = object_controller.moving
-        J_arm = np.asarray(self.arm_jacobian(), dtype=float)[moving]
+        J_arm_full = np.asarray(self.arm_jacobian(), dtype=float)
+        J_arm = J_arm_full[moving]
         J = object_controller._jacobian(points, gripper_poses)[:, moving] @ J_arm
         correction = object_controller.stretch_limits(points) if object_controller.correction else 0
         target = (desired + correction).ravel()
@@ -70,10 +71,12 @@ class ArmController:
         pair = None if closest is None else closest[0]
         if pair is not None:
             p_gripper, p_obstacle = np.asarray(pair[0], float), np.asarray(pair[1], float)
-            J_p = _point_jacobian(gripper_poses[0], p_gripper)[:, moving] @ J_arm
+            # the point's real velocity: the arm turns the gripper even when the task does not
+            J_p = _point_jacobian(gripper_poses[0], p_gripper) @ J_arm_full
             thetadot = blend_avoidance(
                 thetadot, J_p, p_gripper - p_obstacle, object_controller.beta
             )
+            thetadot[self._pushing(thetadot, angles)] = 0.0
 
         gripper_step = np.linalg.norm(J_arm @ thetadot)
         if gripper_step > object_controller.alpha:
@@ -81,21 +84,29 @@ class ArmController:
         largest = np.abs(thetadot).max()
         if largest > self.max_joint_step:
             thetadot *= self.max_joint_step / largest
-        return thetadot[None]
+        # rounding may leave a step a hair over the bound: it is a bound
+        return np.clip(thetadot, -self.max_joint_step, self.max_joint_step)[None]
 
     def _within_limits(self, J, target, angles):
         """Solve J thetadot = target with the joints held still that are within one joint
         step of a limit and would move toward it; the rest can then never cross one, since
         no joint steps more than `max_joint_step`."""
-        near_low = angles - self.limits[:, 0] < self.max_joint_step
-        near_high = self.limits[:, 1] - angles < self.max_joint_step
         free = np.ones(len(angles), dtype=bool)
         thetadot = np.zeros(len(angles))
         for _ in range(len(angles)):
             thetadot[:] = 0.0
             thetadot[free] = _apply_pseudo_inverse(J[:, free], target)
-            pushing = free & ((near_low & (thetadot < 0)) | (near_high & (thetadot > 0)))
-            if not pushing.any() or pushing.sum() == free.sum():
+            pushing = free & self._pushing(thetadot, angles)
+            if not pushing.any():
                 break
             free &= ~pushing
+            if not free.any():
+                thetadot[:] = 0.0  # every joint is against a limit the task pushes it into
+                break
         return thetadot
+
+    def _pushing(self, thetadot, angles):
+        """The joints within one joint step of a limit that `thetadot` moves toward it."""
+        near_low = angles - self.limits[:, 0] < self.max_joint_step
+        near_high = self.limits[:, 1] - angles < self.max_joint_step
+        return (near_low & (thetadot < 0)) | (near_high & (thetadot > 0))

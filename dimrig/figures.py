@@ -719,10 +719,6 @@ def _index(made, quick, previous=""):
 
 def main(argv=None):
     parser, args = _parse(argv)
-    try:
-        executor = sweeps.make_executor(args.executor, args.jobs)
-    except sweeps.ExecutorError as error:
-        parser.error(str(error))
     import matplotlib
 
     matplotlib.use("Agg")  # files only, no display: set once, before any figure is made
@@ -730,7 +726,11 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     cache = sweeps.Cache(args.cache)
     made, fresh = {}, set()  # fresh: runs computed in this invocation, forced only once
-    with executor:
+    try:
+        executor = sweeps.make_executor(args.executor, args.jobs)
+    except sweeps.ExecutorError as error:
+        parser.error(str(error))
+    with executor:  # entered at once: nothing can fail between making it and closing it
         for figure in FIGURES:
             if figure.name not in args.only:
                 continue

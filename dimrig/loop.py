@@ -81,6 +81,11 @@ def run(world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner
             f"controller.dofs {controller.dofs.tolist()} must be among the world's dofs "
             f"{sorted(world_dofs)}: build the Controller with dofs=world.dofs"
         )
+    if tuner is not None and (user is not None or not hasattr(controller, "D")):
+        raise ValueError(
+            "tuner: a tuner fits k to what the controller's own grippers did, so it needs a "
+            "Controller and no user (the user's motion would be put down to the robot)"
+        )
     rng = np.random.default_rng(seed)
     U = 0 if user is None else user.n_grippers
     G = U + controller.n_grippers

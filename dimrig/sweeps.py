@@ -28,7 +28,7 @@ PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
 NOT_COMPUTING = ("figures.py", "sweeps.py", "__main__.py", "viz", "exercises")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Run:
     """One call, `function(**kwargs)`, with `function` given as "module:name"."""
 
@@ -47,6 +47,9 @@ class Run:
 
     def __hash__(self):
         return hash(self.key())
+
+    def __eq__(self, other):  # the same run is the same key, as the cache sees it
+        return isinstance(other, Run) and self.key() == other.key()
 
     def key(self):
         """The hash of everything that determines this run's result."""
@@ -98,7 +101,9 @@ class Cache:
         try:
             with open(self.path(run), "rb") as file:
                 return pickle.load(file)
-        except (FileNotFoundError, EOFError, pickle.UnpicklingError):
+        except FileNotFoundError:
+            return None
+        except Exception:  # a damaged file (unpickling can fail many ways) is a miss
             return None
 
     def put(self, run, result):
@@ -153,7 +158,11 @@ def make_executor(spec="process", jobs=None):
                 processes=True,
                 dashboard_address=None,
             )
-            client = Client(cluster)
+            try:
+                client = Client(cluster)
+            except BaseException:
+                cluster.close()
+                raise
         else:
             address = "tcp://" + spec.split("://", 1)[1]
             try:
@@ -234,7 +243,8 @@ def compute(runs, *, executor=None, cache=None, force=False, fresh=None, progres
         finally:
             bar.close()
     if log is not None and progress:
-        log(f"{progress}: {len(runs) - len(pending)} runs from the cache, {len(pending)} computed")
+        hits = len(results) - len(pending)  # distinct runs: a repeated one counts once
+        log(f"{progress}: {hits} runs from the cache, {len(pending)} computed")
     return [results[run] for run in runs]
 
 

@@ -39,14 +39,18 @@ class Step:
 
 
 def predicted_motion(controller, points, gripper_poses, twists, k):
-    """(P, 3) the motion J(k) qdot that `controller`'s Jacobian, with rate k, predicts."""
+    """(P, 3) the motion J(k) qdot that `controller`'s Jacobian, with rate k and its rotation
+    columns unscaled, predicts."""
     rigid = _rigid_motions(controller, points, gripper_poses, twists)
     weights = _rigidity(controller.D, controller.grasped, k)
     return np.einsum("pg,gpc->pc", weights, rigid)
 
 
 def _rigid_motions(controller, points, gripper_poses, twists):
-    """(G, P, 3) the motion of every point under each gripper's twist, as if rigid (w = 1)."""
+    """(G, P, 3) the motion of every point under each gripper's twist, as if rigid (w = 1).
+
+    The rotation columns are not scaled (`rotation_scale` is 1 here): the scale of Section
+    V.B corrects the controller's choice of twist; the motion a twist makes is physics."""
     lever = (
         closest_grasped(controller.D, controller.grasped) if controller.lever == "grasp" else None
     )
@@ -57,7 +61,7 @@ def _rigid_motions(controller, points, gripper_poses, twists):
         np.ones((len(points), G)),
         lever,
         controller.rotation,
-        controller.rotation_scale,
+        1.0,
     )
     twists = np.asarray(twists, dtype=float)
     return np.stack([(J[:, 6 * g : 6 * g + 6] @ twists[g]).reshape(-1, 3) for g in range(G)])

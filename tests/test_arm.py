@@ -40,6 +40,9 @@ def test_a_joint_at_its_limit_is_held_and_another_takes_over():
     thetadot = arm.step(chain(6, 0.5), np.eye(4)[None], desired)[0]
     assert thetadot[0] == 0.0 and thetadot[3] > 0
     assert np.linalg.norm(J_arm[:3] @ thetadot) == pytest.approx(0.01)  # clamped to alpha
+    angles[3] = 1.0  # now both joints that move x are at their limits: neither moves
+    thetadot = arm.step(chain(6, 0.5), np.eye(4)[None], desired)[0]
+    assert thetadot[0] == 0.0 and thetadot[3] == 0.0
 
 
 def test_the_arm_jacobian_is_the_derivative_of_the_gripper_pose():
@@ -82,7 +85,8 @@ def test_the_arm_starts_on_the_rope_and_refuses_bad_commands():
 def test_winding_with_the_arm_lowers_rho_within_the_joint_limits():
     with ArmRope(cylinder=(0, 0.25, 0.15, 0.3), start=(-0.625, 0.0), base=(-0.25, -0.3)) as world:
         history = arm_winding(iterations=60, world=world)
-        angles = np.array(world.joint_log)
-        assert np.all(angles >= world.limits[:, 0]) and np.all(angles <= world.limits[:, 1])
+        # the commands themselves stay within the limits (the world would clip them)
+        reached = np.array(world.joint_log[:-1]) + history.commands[:, 0]
+        assert np.all(reached >= world.limits[:, 0]) and np.all(reached <= world.limits[:, 1])
     assert history.errors[-1] < 0.95 * history.errors[0]
     assert history.commands.shape == (60, 1, 7)  # joint steps

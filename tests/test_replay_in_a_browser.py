@@ -19,7 +19,19 @@ needs_chromium = pytest.mark.skipif(
 )
 
 
-def screenshot(page, path, milliseconds, profile):
+def screenshot(page, path, milliseconds, profile, attempts=3):
+    """A headless chromium screenshot after `milliseconds` of virtual time. Headless chromium
+    now and then hangs on a virtual-time budget under load: such a try is killed and the
+    screenshot taken again, with a fresh profile."""
+    for attempt in range(attempts):
+        try:
+            return _screenshot(page, path, milliseconds, f"{profile}-{attempt}")
+        except subprocess.TimeoutExpired:
+            if attempt == attempts - 1:
+                raise
+
+
+def _screenshot(page, path, milliseconds, profile):
     subprocess.run(
         [
             CHROMIUM or "chromium",
@@ -40,7 +52,7 @@ def screenshot(page, path, milliseconds, profile):
         ],
         check=True,
         capture_output=True,
-        timeout=120,
+        timeout=60,
     )
     return matplotlib.image.imread(path)[:, :, :3]
 

@@ -22,8 +22,12 @@ def _controller(rest, grasped, k=10.0, rotation=True):
 
 
 def _step(controller, rest, poses, twists, k_true, noise=0.0, rng=None):
-    """The motion a world with rate k_true would show for these twists."""
-    moved = rest + predicted_motion(controller, rest, poses, twists, k_true)
+    """The motion a world with rate k_true would show for these twists, made with the public
+    Jacobian of Eqs. 5-8 (not with the tuner's own code)."""
+    J = dimrig.jacobian(
+        rest, poses, controller.grasped, controller.D, k_true, rotation=controller.rotation
+    )
+    moved = rest + (J @ np.ravel(twists)).reshape(-1, 3)
     if noise:
         moved = moved + rng.normal(0.0, noise, moved.shape)
     return Step(rest, poses, twists, moved, 1.0, 0.5)
@@ -117,3 +121,25 @@ def test_run_feeds_the_tuner_and_records_k():
     history = dimrig.run(world, task, controller, 12, tuner=tuning)
     assert history.k[0] == 30.0 and history.k[-1] < 5.0  # a rigid body: k goes toward 0
     assert controller.k == tuning.k
+
+
+def test_predicted_motion_is_the_jacobian_times_the_twists():
+    rng = np.random.default_rng(5)
+    rest = grid(5, 0.4)
+    controller = _controller(rest, [[0], [4]])
+    poses = np.stack([dimrig.pose_from(rng.normal(size=3), rest[i]) for i in (0, 4)])
+    twists = rng.normal(0, 0.01, (2, 6))
+    J = dimrig.jacobian(rest, poses, controller.grasped, controller.D, 7.0)
+    np.testing.assert_allclose(
+        predicted_motion(controller, rest, poses, twists, 7.0), (J @ twists.ravel()).reshape(-1, 3)
+    )
+
+
+def test_a_tuner_with_a_user_is_refused():
+    from tests.helpers import RigidWorld
+
+    world = RigidWorld(chain(4), np.eye(4))
+    controller = dimrig.Controller.for_world(world, k=3.0, lam=0.01, beta=1.0, alpha=0.01)
+    task = dimrig.tasks.Matching(world.sense_points())
+    with pytest.raises(ValueError, match="tuner"):
+        dimrig.run(world, task, controller, 2, user=object(), tuner=FittedK())

@@ -23,8 +23,12 @@ def _steps_per_command(world):
 def replay(make_world, commands):
     """A fresh world with `commands` (each (G, 6)) applied: the state to perturb from."""
     world = make_world()
-    for command in commands:
-        world.move_grippers(command)
+    try:
+        for command in commands:
+            world.move_grippers(command)
+    except BaseException:
+        world.close()
+        raise
     return world
 
 

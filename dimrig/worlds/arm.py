@@ -127,7 +127,7 @@ class ArmRope(BulletRope):
         """Apply (1, 7) joint velocities (one command), clipped to the joint limits, in
         `steps_per_command` sub-steps, then let the rope settle."""
         qdot = _checks.finite_array(qdot, "qdot", (1, self.n_joints))[0]
-        if np.abs(qdot).max() > self.max_joint_step:
+        if np.abs(qdot).max() > self.max_joint_step * (1 + 1e-9):
             raise ValueError(
                 f"qdot: a joint step of {np.abs(qdot).max():.3f} rad is over "
                 f"max_joint_step = {self.max_joint_step} rad"
