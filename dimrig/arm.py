@@ -11,7 +11,8 @@ import numpy as np
 
 from . import _checks
 from .avoidance import blend_avoidance
-from .jacobian import _point_jacobian
+from .controller import Controller
+from .jacobian import _point_jacobian, geodesic_distances
 from .solve import _apply_pseudo_inverse
 
 
@@ -38,6 +39,20 @@ class ArmController:
         if self.limits.ndim != 2 or self.limits.shape[1] != 2:
             raise ValueError(f"limits must be (n, 2) bounds, got shape {self.limits.shape}")
         self.max_joint_step = _checks.positive(max_joint_step, "max_joint_step")
+
+    @classmethod
+    def for_world(cls, world, **options):
+        """An ArmController for an arm world (`worlds.arm.ArmRope`): the object's Controller
+        from its natural shape and grasp, `options` its keywords (k, lam, beta, alpha,
+        rotation, ...), and the arm's own kinematics and joint step from the world."""
+        D = geodesic_distances(world.rest_points, world.edges)
+        return cls(
+            Controller(D, world.grasped, **options),
+            world.arm_jacobian,
+            world.joints,
+            world.limits,
+            world.max_joint_step,
+        )
 
     # what run() reads of a controller
     n_grippers = 1

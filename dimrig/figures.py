@@ -50,9 +50,8 @@ def _rope(quick, k=10.0, noise=0.0, seed=0):
 
 
 def _spreading(quick, k=14.0, noise=0.0, seed=0):
-    kwargs = {} if k == 14.0 else {"k": _k(k)}  # the paper's k: the runs of Figs. 5 and 7
     return _experiment(
-        "cloth_spreading", quick, noise=float(noise), seed=seed, jitter=JITTER, **kwargs
+        "cloth_spreading", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER
     )
 
 
@@ -555,10 +554,6 @@ def _ext2(out, quick, results):
     return [png, data], "; ".join(lines)
 
 
-def _one(name, **kwargs):
-    return lambda quick: [_experiment(name, quick, quick=quick, **kwargs)]
-
-
 FIGURES = [
     Figure(
         "fig1",
@@ -599,7 +594,7 @@ FIGURES = [
         "fig6",
         "Snapshots of collaborative folding with the plane of symmetry",
         "experiments.collaborative_folding (chapter 8)",
-        _one("collaborative_folding"),
+        lambda quick: [_experiment("collaborative_folding", quick, quick=quick)],
         _fig6,
     ),
     Figure(

@@ -11,6 +11,7 @@ from dimrig.experiments import (
     collaborative_cloth,
     collaborative_folding,
     folding_plan,
+    regrasp,
     stretching_compensation,
     table_clearance,
 )
@@ -168,12 +169,7 @@ def test_the_hand_off_gives_the_user_the_robots_points():
     with world:
         plan = folding_plan(6)
         for kind, argument in plan[-2:]:
-            if kind == "grasp":
-                for g, indices in argument.items():
-                    world.grasp(g, indices)
-            else:
-                for g in argument:
-                    world.release(g)
+            regrasp(world, kind, argument)
         assert world.grasped[2].size == 0 and world.grasped[3].size == 0
         assert set(world.grasped[0]) == {0, 5, 30, 35}
 

@@ -65,6 +65,17 @@ def _call(exercise, function, args, like=None, hint=""):
     return result, None
 
 
+def _grade(exercise, function, args, expected, praise, hint=""):
+    """(Feedback, None) when the answer is settled: right, or not an array shaped like
+    `expected`; else (None, result), for the checker to say what is wrong."""
+    result, failure = _call(exercise, function, args, expected, hint)
+    if failure is not None:
+        return failure, None
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(exercise, True, [praise]), None
+    return None, result
+
+
 def _diagnose(exercise, result, diagnoses):
     """The Feedback for the first (wrong answer, message) pair that `result` matches."""
     for wrong, message in diagnoses:
@@ -80,17 +91,16 @@ def check_rigidity(function):
     D = geodesic_distances(rest)
     grasped, k = [np.array([0, 1]), np.array([10])], 3.0
     expected = rigidity(D, grasped, k)
-    result, failure = _call(
-        exercise, function, (D, grasped, k), expected, "one row per point, one column per gripper"
+    done, result = _grade(
+        exercise,
+        function,
+        (D, grasped, k),
+        expected,
+        "w = exp(-k d) to the nearest grasped point, for every point and gripper",
+        "one row per point, one column per gripper",
     )
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(
-            exercise,
-            True,
-            ["w = exp(-k d) to the nearest grasped point, for every point and gripper"],
-        )
+    if done is not None:
+        return done
     messages = []
     if np.any(result > 1 + 1e-9):
         messages.append("some w exceed 1: the exponent must be -k d (rigidity falls with distance)")
@@ -154,15 +164,16 @@ def check_stretching_correction(function):
     points[0, 0] += 0.03  # the first link squeezed by 3 cm: slack, nothing to correct
     lam = 0.01
     expected = stretching_correction(points, D, lam)
-    result, failure = _call(exercise, function, (points, D, lam), expected, "one row per point")
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(
-            exercise,
-            True,
-            ["only pairs stretched past lambda are pulled, each half of v toward the other"],
-        )
+    done, result = _grade(
+        exercise,
+        function,
+        (points, D, lam),
+        expected,
+        "only pairs stretched past lambda are pulled, each half of v toward the other",
+        "one row per point",
+    )
+    if done is not None:
+        return done
     messages = []
     if np.allclose(result, _as_printed(points, D, lam), atol=1e-9):
         messages.append(
@@ -237,15 +248,16 @@ def check_coverage_desired(function):
     covered = 0.01
     task = Coverage(targets, covered)
     expected = task.desired(points, targets)
-    result, failure = _call(
-        exercise, function, (points, targets, covered), expected, "one row per rope point"
+    done, result = _grade(
+        exercise,
+        function,
+        (points, targets, covered),
+        expected,
+        "each point is pulled by the sum of its uncovered targets",
+        "one row per rope point",
     )
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(
-            exercise, True, ["each point is pulled by the sum of its uncovered targets"]
-        )
+    if done is not None:
+        return done
     messages = []
     if np.allclose(result, -expected, atol=1e-9):
         messages.append("the vectors point from the targets to the rope: use target - point")
@@ -367,17 +379,16 @@ def check_reflection(function):
     points[0] = plane_point + 0.25 * normal  # one point straight in front of the plane
     side = (points - plane_point) @ normal
     expected = reflect(points, plane_point, normal)
-    result, failure = _call(
-        exercise, function, (points, plane_point, normal), expected, "one row per point"
+    done, result = _grade(
+        exercise,
+        function,
+        (points, plane_point, normal),
+        expected,
+        "each point moves twice its signed distance to the plane, against the normal",
+        "one row per point",
     )
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(
-            exercise,
-            True,
-            ["each point moves twice its signed distance to the plane, against the normal"],
-        )
+    if done is not None:
+        return done
     projection = points - side[:, None] * normal
     diagnoses = [
         (
@@ -472,11 +483,16 @@ def check_ucb1_normal_index(function):
     plays = np.array([4, 2, 3])
     n = 9
     expected = ucb1_normal_index(sums, squares, plays, n)
-    result, failure = _call(exercise, function, (sums, squares, plays, n), expected, "one per arm")
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(exercise, True, ["the mean plus a bonus that shrinks as an arm is played"])
+    done, result = _grade(
+        exercise,
+        function,
+        (sums, squares, plays, n),
+        expected,
+        "the mean plus a bonus that shrinks as an arm is played",
+        "one per arm",
+    )
+    if done is not None:
+        return done
     mean = sums / plays
     variance = (squares - plays * mean**2) / (plays - 1)
     diagnoses = [
@@ -511,11 +527,16 @@ def check_finite_difference_column(function):
     nudged = still + rng.normal(scale=0.002, size=(4, 3))
     h = 0.004
     expected = ((nudged - still) / h).ravel()
-    result, failure = _call(exercise, function, (nudged, still, h), expected, "rows 3i..3i+2")
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(exercise, True, ["(p(h e_j) - p(0)) / h, rows 3i..3i+2 for point i"])
+    done, result = _grade(
+        exercise,
+        function,
+        (nudged, still, h),
+        expected,
+        "(p(h e_j) - p(0)) / h, rows 3i..3i+2 for point i",
+        "rows 3i..3i+2",
+    )
+    if done is not None:
+        return done
     diagnoses = [
         ((nudged - still).ravel(), "divide by h: the column is a rate, metres per metre"),
         (
@@ -538,11 +559,16 @@ def check_chained_jacobian(function):
     J_object = rng.normal(size=(12, 6))
     J_arm = rng.normal(size=(6, 7))
     expected = J_object @ J_arm
-    result, failure = _call(exercise, function, (J_object, J_arm), expected, "(3P, n)")
-    if failure is not None:
-        return failure
-    if np.allclose(result, expected, atol=1e-9):
-        return Feedback(exercise, True, ["points per joint = points per twist x twist per joint"])
+    done, result = _grade(
+        exercise,
+        function,
+        (J_object, J_arm),
+        expected,
+        "points per joint = points per twist x twist per joint",
+        "(3P, n)",
+    )
+    if done is not None:
+        return done
     if np.allclose(result, J_object[:, :3] @ J_arm[:3], atol=1e-9):
         return Feedback(
             exercise,

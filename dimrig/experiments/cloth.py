@@ -105,6 +105,19 @@ def table_clearance(history, half=TABLE_HALF, top=TABLE_TOP, gripper_radius=GRIP
 # -- the user of Sections V.C and V.D ---------------------------------------------------------
 
 
+REGRASPING = ("grasp", "release")  # the plan steps that change the grasp
+
+
+def regrasp(world, kind, argument):
+    """Do a plan's ("grasp", {g: indices}) or ("release", [g, ...]) step on the world."""
+    if kind == "grasp":
+        for g, indices in argument.items():
+            world.grasp(g, indices)
+    else:
+        for g in argument:
+            world.release(g)
+
+
 class ScriptedUser:
     """A user who follows a fixed plan, one step after another: the default user.
 
@@ -124,7 +137,7 @@ class ScriptedUser:
         for step in self.plan:
             if not (isinstance(step, tuple) and len(step) == 2):
                 raise ValueError(f"plan steps must be (kind, argument) pairs, got {step!r}")
-            if step[0] not in ("move", "wait", "grasp", "release"):
+            if step[0] not in ("move", "wait", *REGRASPING):
                 raise ValueError(f"plan step kinds are move, wait, grasp, release: {step[0]!r}")
         self.step = 0
         self.iteration = 0
@@ -145,12 +158,8 @@ class ScriptedUser:
         twists = np.zeros((self.n_grippers, 6))
         while not self.done:
             kind, argument = self.plan[self.step]
-            if kind == "grasp":
-                for g, indices in argument.items():
-                    world.grasp(g, indices)
-            elif kind == "release":
-                for g in argument:
-                    world.release(g)
+            if kind in REGRASPING:
+                regrasp(world, kind, argument)
             elif kind == "wait":
                 if self.waited < argument:
                     self.waited += 1

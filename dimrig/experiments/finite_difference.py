@@ -39,7 +39,7 @@ def _after(make_world, commands, command):
         poses = world.gripper_poses()
         before = world.sense_points()
         world.move_grippers(command)
-        return world.sense_points(), before, poses, _steps_per_command(world)
+        return world.sense_points(), before, poses
 
 
 def finite_difference_jacobian(make_world, commands, h, dofs=None):
@@ -53,11 +53,13 @@ def finite_difference_jacobian(make_world, commands, h, dofs=None):
     are estimated; the others are zero, as the controller's are.
     """
     start = time.perf_counter()
-    with make_world() as world:
+    with replay(make_world, commands) as world:  # the still run, p(0)
         G = len(world.grasped)
         dofs = np.asarray(world.dofs if dofs is None else dofs)
-    still = np.zeros((G, 6))
-    base, _, _, per_command = _after(make_world, commands, still)
+        per_command = _steps_per_command(world)
+        still = np.zeros((G, 6))
+        world.move_grippers(still)
+        base = world.sense_points()
     J = np.zeros((3 * len(base), 6 * G))
     for g in range(G):
         for j in dofs:
@@ -77,7 +79,7 @@ def prediction_errors(make_world, commands, command, sizes, controller):
     "motion": the caused motion}. The relative error is |J qdot - dp| / |dp| over all points:
     1 is no better than predicting no motion at all.
     """
-    moved, before, poses, _ = _after(make_world, commands, command)
+    moved, before, poses = _after(make_world, commands, command)
     still = _after(make_world, commands, np.zeros_like(command))[0]
     motion = moved - still
     size = np.linalg.norm(motion)

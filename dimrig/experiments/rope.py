@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .. import Controller, geodesic_distances, run
+from .. import Controller, run
 from ..arm import ArmController
 from ..notebook import choose
 from ..tasks import Coverage
@@ -108,11 +108,7 @@ def arm_winding(
     if own:
         world = ArmRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), base=base)
     try:
-        D = geodesic_distances(world.rest_points, world.edges)
-        controller = Controller(
-            D, world.grasped, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False
-        )
-        arm = ArmController(controller, world.arm_jacobian, world.joints, world.limits)
+        arm = ArmController.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
         return run(world, task, arm, iterations, seed=seed)
     finally:
         if own:

@@ -69,6 +69,9 @@ def snapshot_strip(
     return fig
 
 
+CORNERS = [(-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1)]  # a frame around a rectangle, closed
+
+
 def coverage_lines(targets, every=37, table=None):
     """A `decorate` for Fig. 5: purple lines from every `every`-th target to the nearest point
     of the object (their lengths add up to rho); `table` = (half width, height) outlines a
@@ -82,7 +85,7 @@ def coverage_lines(targets, every=37, table=None):
             ax.plot(*np.c_[a, b], color="purple", lw=0.6)
         if table is not None:
             half, top = table
-            square = half * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1], [-1, -1]])
+            square = half * np.array(CORNERS)
             ax.plot(square[:, 0], square[:, 1], top, color="0.4", lw=1)
 
     return decorate
@@ -110,6 +113,3 @@ def symmetry_marks(task, far=0.05):
         ax.plot(*np.array(corners).T, color="red", lw=1.2)
 
     return decorate
-
-
-CORNERS = [(-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1)]

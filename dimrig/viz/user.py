@@ -10,10 +10,10 @@ from itertools import groupby
 
 import numpy as np
 
+from ..experiments.cloth import REGRASPING, regrasp
 from ..loop import History, run
 
 AXES = {"x": 0, "y": 1, "z": 2}
-REGRASP = ("grasp", "release")
 
 
 class WidgetUser:
@@ -35,7 +35,7 @@ class WidgetUser:
         self.repeats = repeats
         self.regrasps = [
             list(steps)
-            for regrasping, steps in groupby(plan, key=lambda step: step[0] in REGRASP)
+            for regrasping, steps in groupby(plan, key=lambda step: step[0] in REGRASPING)
             if regrasping
         ]
         self.done = False
@@ -62,12 +62,7 @@ class WidgetUser:
         if not self.regrasps:
             raise ValueError("no re-grasp is left in the plan")
         for kind, argument in self.regrasps.pop(0):
-            if kind == "grasp":
-                for g, indices in argument.items():
-                    self.world.grasp(g, indices)
-            else:
-                for g in argument:
-                    self.world.release(g)
+            regrasp(self.world, kind, argument)
         self.done = not self.regrasps
         if self.view is not None:
             self.view.update(self.world.sense_points(), self.world.gripper_poses())

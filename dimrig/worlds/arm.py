@@ -66,16 +66,14 @@ class ArmRope(BulletRope):
         return g
 
     def grasp(self, g, indices):
-        """The arm's gripper (g = 0) takes hold of the capsules `indices` where the arm is:
-        unlike a free gripper it is not put on them (the arm starts there)."""
-        indices = _checks.grasp_sets([indices], len(self.rest_points), "indices")[0]
+        """The arm's gripper (g = 0) takes hold of the capsules `indices` where the arm is."""
         if g != 0:
             raise ValueError(f"g must be 0: the arm has one gripper, got {g}")
-        if not self._grippers:
-            self._add_gripper(self.sense_points()[indices].mean(axis=0))
-        self.release(0)
-        self._holds[0] = self._attach(self._grippers[0], indices)
-        self.grasped[0] = indices
+        super().grasp(g, indices)
+
+    def _place(self, g, centre):
+        """The gripper is where the arm is: unlike a free one it is not put on the points
+        (the arm starts there)."""
 
     def joints(self):
         return np.array(

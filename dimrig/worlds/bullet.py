@@ -27,6 +27,13 @@ def _quaternion(R):
     return Rotation.from_matrix(R).as_quat().tolist()
 
 
+def _laid(where, seed, jitter):
+    """Where an object is laid: (x, y) `where` moved by a Gaussian of `jitter` metres drawn
+    from `seed`, so that seeds differ where the object starts as well as in the noise."""
+    jitter = _checks.nonnegative(jitter, "jitter")
+    return where + np.random.default_rng(seed).normal(0.0, jitter, 2)
+
+
 def _pose(position, quaternion):
     pose = np.eye(4)
     pose[:3, :3] = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
@@ -132,10 +139,15 @@ class BulletWorld:
         if g == len(self._grippers):
             self._add_gripper(centre)
         self.release(g)
-        orientation = self._call(p.getBasePositionAndOrientation, self._grippers[g])[1]
-        self._call(p.resetBasePositionAndOrientation, self._grippers[g], list(centre), orientation)
+        self._place(g, centre)
         self._holds[g] = self._attach(self._grippers[g], indices)
         self.grasped[g] = indices
+
+    def _place(self, g, centre):
+        """Put gripper g at `centre`, keeping its orientation (a free gripper can be put
+        anywhere; a gripper on an arm cannot)."""
+        orientation = self._call(p.getBasePositionAndOrientation, self._grippers[g])[1]
+        self._call(p.resetBasePositionAndOrientation, self._grippers[g], list(centre), orientation)
 
     def release(self, g):
         """Gripper g lets go of what it holds."""
@@ -251,10 +263,9 @@ class BulletRope(BulletWorld):
             cylinder = _checks.finite_array(cylinder, "cylinder", (4,))
             if np.any(cylinder[2:] <= 0):
                 raise ValueError("cylinder must be (x, y, radius, height) with radius, height > 0")
-        jitter = _checks.nonnegative(jitter, "jitter")
+        start = _laid(start, seed, jitter)
         super().__init__(**options)
         self.seed = seed
-        start = start + np.random.default_rng(seed).normal(0.0, jitter, 2)
 
         x = start[0] + self.segment * (np.arange(self.n) + 0.5)
         self.rest_points = np.c_[x, np.full(self.n, start[1]), np.full(self.n, self.radius)]
@@ -399,10 +410,9 @@ class BulletCloth(BulletWorld):
             table = _checks.finite_array(table, "table", (5,))
             if np.any(table[2:] <= 0):
                 raise ValueError("table must be (x, y, half width, half depth, height) > 0")
-        jitter = _checks.nonnegative(jitter, "jitter")
+        corner = _laid(corner, seed, jitter)
         super().__init__(deformable=True, **options)
         self.seed = seed
-        corner = corner + np.random.default_rng(seed).normal(0.0, jitter, 2)
 
         xs = np.linspace(0.0, self.size, self.n)
         x, y = np.meshgrid(xs, xs)
