@@ -169,6 +169,12 @@ def flag(value, name):
 
 
 def lever(value):
-    if value not in ("grasp", "point"):
-        raise ValueError(f'lever must be "grasp" or "point", got {value!r}')
+    return choice(value, "lever", ("grasp", "point"))
+
+
+def choice(value, name, options):
+    """`value` if it is one of the strings `options`."""
+    if not isinstance(value, str) or value not in options:
+        listed = " or ".join(f'"{option}"' for option in options)
+        raise ValueError(f"{name} must be {listed}, got {value!r}")
     return value

@@ -3,7 +3,7 @@
 import numpy as np
 
 from . import _checks
-from .avoidance import _avoid_obstacle
+from .avoidance import PUSHES, _avoid_obstacle
 from .jacobian import _jacobian, _rigidity, closest_grasped, geodesic_distances
 from .solve import _apply_pseudo_inverse, _clamp_step
 from .stretching import StretchLimits
@@ -18,7 +18,9 @@ class Controller:
     step (Algorithm 3, line 16). `rotation`, `rotation_scale` and `lever` are passed to the
     Jacobian (Eqs. 5-8). `dofs` names the twist components the grippers can move (a planar
     world's (0, 1, 5)): Eq. 9 is solved over those columns of J alone and the other
-    components of the command are zero. `correction=False` leaves Algorithm 1 out (Eq. 9
+    components of the command are zero. `push` is how long Algorithm 2's repulsion is:
+    "speed" (the default, scale-free) or "unit" (as printed; see `avoid_obstacle`).
+    `correction=False` leaves Algorithm 1 out (Eq. 9
     instead of Eq. 10), for the comparison of Section V.D.
 
     >>> from dimrig import geodesic_distances
@@ -45,6 +47,7 @@ class Controller:
         lever="grasp",
         dofs=None,
         correction=True,
+        push="speed",
     ):
         self.D = _checks.distance_matrix(D)
         self._k = _checks.nonnegative(k, "k")
@@ -57,6 +60,7 @@ class Controller:
         self.lever = _checks.lever(lever)
         self.dofs = _checks.dofs(dofs)
         self.correction = _checks.flag(correction, "correction")
+        self.push = _checks.choice(push, "push", PUSHES)
         # Without rotation the rotation columns of J are zero: leave them out of the solve
         # (and of the avoidance) instead of asking the damped fallback to find that out.
         self.moving = self.dofs if self.rotation else self.dofs[self.dofs < 3]
@@ -132,7 +136,13 @@ class Controller:
             if pair is not None:
                 p_gripper, p_obstacle = pair
                 qdot[g] = _avoid_obstacle(
-                    qdot[g], gripper_poses[g], p_gripper, p_obstacle, self.beta, self.moving
+                    qdot[g],
+                    gripper_poses[g],
+                    p_gripper,
+                    p_obstacle,
+                    self.beta,
+                    self.moving,
+                    self.push,
                 )
 
         twists = np.zeros((self.n_grippers, 6))

@@ -6,6 +6,8 @@ determines them, computed on a process pool (or Dask) with a progress bar, so th
 interrupted `make figures` resumes where it stopped and a second one only redraws.
 Curves are over several seeds: the sensor noise differs by seed, and so does where the
 object is first laid (`JITTER`, a few millimetres), so that noise-free runs vary too.
+Every number the index states is computed here from the runs it describes (medians over
+seeds, with their range), so that no sentence outlives its data.
 """
 
 import argparse
@@ -17,7 +19,8 @@ import numpy as np
 
 from . import sweeps
 
-SEEDS = {False: [0, 1, 2], True: [0, 1]}  # full, quick
+SEEDS = {False: [0, 1, 2, 3, 4], True: [0, 1]}  # full, quick: Figs. 2-5, 7 and ext1
+FD_SEEDS = {False: [0, 1, 2], True: [0, 1]}  # ext2: each of its studies restarts a world 60 times
 JITTER = 0.005  # metres: where the object is laid, drawn per seed
 ITERATIONS = {"rope_winding": (800, 40), "cloth_spreading": (400, 120)}  # full, quick
 CYLINDER = (0.0, 0.25, 0.15, 0.3)  # the rope experiment's cylinder: x, y, radius, height
@@ -30,7 +33,9 @@ class Figure:
     caption: str  # the paper's caption, shortened
     made_by: str  # the experiment and the chapter
     runs: object  # runs(quick) -> [Run]
-    draw: object  # draw(out, quick, results) -> (written paths, what ours shows)
+    # draw(out, quick, results) -> (written paths, what ours shows, how it compares with the
+    # paper's): the two sentences computed from the results
+    draw: object
 
 
 def _experiment(name, short, **kwargs):
@@ -69,8 +74,18 @@ def _halfway(errors, floor):
     return int(reached[0]) if len(reached) else None
 
 
+def _median(values, digits=1, scale=1.0):
+    """ "m (a-b)": the median over seeds and their range, for the index's sentences."""
+    values = scale * np.asarray(values, dtype=float)
+    return f"{np.median(values):.{digits}f} ({values.min():.{digits}f}-{values.max():.{digits}f})"
+
+
+def _listed(values):
+    return ", ".join(f"{value:g}" for value in values) or "none"
+
+
 def _bands(out, name, curves, label, ylabel="rho (m)", extra=None):
-    """Mean and range over seeds of each curve: `curves` maps a value to (seeds, T)."""
+    """Median and range over seeds of each curve: `curves` maps a value to (seeds, T)."""
     import matplotlib.pyplot as plt
 
     panels = [(curves, ylabel)] + ([extra] if extra else [])
@@ -78,15 +93,15 @@ def _bands(out, name, curves, label, ylabel="rho (m)", extra=None):
     for ax, (series, axis_label) in zip(axes[0], panels, strict=True):
         shades = np.linspace(0.0, 0.9, len(series))
         for shade, (value, values) in zip(shades, series.items(), strict=True):
-            mean, low, high = sweeps.spread(values)
+            middle, low, high = sweeps.spread(values)
             color = plt.cm.viridis(shade)
-            ax.plot(mean, color=color, label=label(value))
-            ax.fill_between(np.arange(len(mean)), low, high, color=color, alpha=0.25, lw=0)
+            ax.plot(middle, color=color, label=label(value))
+            ax.fill_between(np.arange(len(middle)), low, high, color=color, alpha=0.25, lw=0)
         ax.set_xlabel("iteration")
         ax.set_ylabel(axis_label)
         ax.legend(fontsize=7, ncol=2)
     seeds = len(next(iter(curves.values())))
-    fig.suptitle(f"mean (line) and range (band) over {seeds} seeds", fontsize=9)
+    fig.suptitle(f"median (line) and range (band) over {seeds} seeds", fontsize=9)
     fig.tight_layout()
     png = _save(fig, out / f"{name}.png", dpi=120)
     data = out / f"{name}.npz"
@@ -139,21 +154,33 @@ def _fig1(out, quick, results):
         f"planar rope (pymunk), {steps} steps of 1 cm: dragged sideways, the motion falls "
         f"off with distance (fit k = {k_fit:.1f} /m; the paper used 10 /m) down to a plateau "
         f"of {100 * far:.0f} % (the far rope slides lengthwise); towed, every node follows "
-        f"fully (k ~ 0)"
+        f"at least {100 * towed[1].min():.0f} % of the way (k ~ 0)"
     )
-    return [png, csv], shows
+    differs = (
+        f"the paper's Fig. 1 is a photograph of twine; ours is measured on the planar rope, whose "
+        f"motion falls off as exp(-k d) with k = {k_fit:.1f} /m (the paper's rope used 10 /m) "
+        f"and levels off at {100 * far:.0f} % instead of going to zero"
+    )
+    return [png, csv], shows, differs
 
 
 # -- Figs. 2-4: the rope ----------------------------------------------------------------------
 
 
+def _every_seed(make):
+    """runs(quick) for the experiment `make` at its defaults, every seed: for Fig. 2 the
+    same runs as Fig. 4's 0 mm, for Fig. 5 Fig. 7's."""
+    return lambda quick: [make(quick, seed=seed) for seed in SEEDS[quick]]
+
+
 def _fig2(out, quick, results):
-    """Fig. 2: snapshots of the rope winding around the cylinder, and a replay page."""
+    """Fig. 2: snapshots of the rope winding around the cylinder (the first seed), a replay
+    page, and its numbers over every seed."""
     from .experiments import cylinder_clearance, cylinder_targets
     from .viz.scene import save_replay
     from .viz.snapshots import snapshot_strip
 
-    (history,) = results
+    history = results[0]
     T = len(history)
     frames = [0, T // 8, T // 4, T // 2, T - 1]
     fig = snapshot_strip(history, frames, cylinders=[CYLINDER], targets=cylinder_targets())
@@ -166,13 +193,22 @@ def _fig2(out, quick, results):
         table=((-0.5, -0.5), (1.5, 0.7)),
         targets=cylinder_targets(),
     )
+    start = [h.errors[0] for h in results]
+    end = [h.errors[-1] for h in results]
+    covered = [h.coverage[-1] for h in results]
+    clearance = min(cylinder_clearance(h).min() for h in results)
     shows = (
-        f"pybullet rope, k = 10 /m, {T} iterations: rho from {history.errors[0]:.0f} to "
-        f"{history.errors[-1]:.0f} m, {100 * history.coverage[-1]:.0f} % of the targets "
-        f"covered, the gripper at least {1000 * cylinder_clearance(history).min():.1f} mm from "
-        f"the cylinder"
+        f"pybullet rope, k = 10 /m, {T} iterations, median (range) over {len(results)} seeds: "
+        f"rho from {_median(start, 0)} to {_median(end)} m, {_median(covered, 1, 100)} % of the "
+        f"targets covered at the end; the gripper at least {1000 * clearance:.1f} mm from the "
+        f"cylinder in every seed (snapshots and replay: seed {SEEDS[quick][0]})"
     )
-    return [png, replay], shows
+    differs = (
+        f"the rope covers {_median(covered, 1, 100)} % of the cylinder's targets: as in the "
+        f"paper, the cylinder is far larger than the rope, so rho stays high "
+        f"({100 * np.median(end) / np.median(start):.0f} % of its start)"
+    )
+    return [png, replay], shows, differs
 
 
 def _ks(quick):
@@ -189,29 +225,57 @@ def _by_value(values, results, seeds):
     return dict(zip(values, errors, strict=True))
 
 
+def winding_speed(curves):
+    """For Fig. 3: {k: iterations to the halfway mark, one per seed (None: never)}, where the
+    halfway mark is half of the way from a run's start to the lowest median rho of any k."""
+    floor = min(np.median(values, axis=0).min() for values in curves.values())
+    return {k: [_halfway(errors, floor) for errors in values] for k, values in curves.items()}
+
+
 def _fig3(out, quick, results):
     """Fig. 3: rho against iteration for k from 4 to 40 per metre (0.2 to 2.0 per unit)."""
     ks, seeds = _ks(quick), SEEDS[quick]
     curves = _by_value(ks, results, seeds)
     png, data = _bands(out, "fig3-rope-winding-k", curves, lambda k: f"k = {k:.0f} /m")
-    floor = min(values.mean(axis=0).min() for values in curves.values())
     T = curves[ks[0]].shape[1]
+    speed = winding_speed(curves)
+    every = [k for k in ks if all(n is not None for n in speed[k])]
+    some = [k for k in ks if k not in every and any(n is not None for n in speed[k])]
+    never = [k for k in ks if all(n is None for n in speed[k])]
+    # A seed that never gets there counts as slower than any that does.
+    median = {k: np.median([T if n is None else n for n in speed[k]]) for k in ks}
+    fastest = min(every or ks, key=lambda k: median[k])
+    lowest = ks[0]
 
     def when(k):
-        each = [_halfway(errors, floor) for errors in curves[k]]
-        if any(n is None for n in each):
-            reached = sum(n is not None for n in each)
-            return f"within {T} iterations in {reached} of {len(seeds)} seeds"
-        return f"after {min(each)}-{max(each)} iterations"
+        reached = [n for n in speed[k] if n is not None]
+        if len(reached) < len(seeds):
+            return f"reaches it in {len(reached)} of {len(seeds)} seeds"
+        return f"after {np.median(reached):.0f} iterations (range {min(reached)}-{max(reached)})"
 
-    finals = {k: curves[k][:, -1] for k in (ks[0], ks[-1])}
+    finals = {k: curves[k][:, -1] for k in (lowest, fastest, ks[-1])}
     shows = (
-        f"over {len(seeds)} seeds: k = {ks[0]:.0f} /m reaches half of the best mean drop in rho "
-        f"{when(ks[0])}, k = {ks[-1]:.0f} /m {when(ks[-1])}; final rho "
-        f"{finals[ks[0]].mean():.1f} (range {np.ptp(finals[ks[0]]):.1f}) and "
-        f"{finals[ks[-1]].mean():.1f} (range {np.ptp(finals[ks[-1]]):.1f}) m"
+        f"over {len(seeds)} seeds, iterations until rho is halfway from its start to the lowest "
+        f"median rho: fastest k = {fastest:g} /m {when(fastest)}; k = {lowest:g} /m "
+        f"{when(lowest)}; k reaching it in every seed: {_listed(every)}; in some: "
+        f"{_listed(some)}; in none within {T} iterations: {_listed(never)}. Final rho, "
+        f"median (range): "
+        + ", ".join(f"k = {k:g}: {_median(finals[k])} m" for k in sorted(finals))
     )
-    return [png, data], shows
+    if fastest == lowest:
+        verdict = f"as in the paper, the lowest k ({lowest:g} /m, 0.2 per unit) is fastest"
+    else:
+        verdict = (
+            f"the paper's lowest k (0.2 per unit, {lowest:g} /m) converged fastest; ours is "
+            f"not the fastest: k = {fastest:g} /m reaches the halfway mark first (median "
+            f"{median[fastest]:.0f} iterations against {median[lowest]:.0f})"
+        )
+    slow = [f"k = {_listed(never)} /m reach the halfway mark in no seed"] if never else []
+    slow += [f"k = {_listed(some)} /m in some seeds only"] if some else []
+    differs = f"{verdict}; high k winds slowly, as in the paper: " + (
+        ", ".join(slow) or f"every k reaches the halfway mark within {T} iterations"
+    )
+    return [png, data], shows, differs
 
 
 def _rope_sigmas(quick):
@@ -229,42 +293,77 @@ def _fig4(out, quick, results):
     png, data = _bands(
         out, "fig4-rope-winding-noise", curves, lambda sigma: f"sigma = {1000 * sigma:.0f} mm"
     )
-    finals = ", ".join(
-        f"{1000 * s:.0f} mm: {curves[s][:, -1].mean():.1f} +- {curves[s][:, -1].std():.1f} m"
-        for s in sigmas
+    finals = ", ".join(f"{1000 * s:.0f} mm: {_median(curves[s][:, -1])} m" for s in sigmas)
+    shows = f"final rho by noise level, median (range) over {len(SEEDS[quick])} seeds: {finals}"
+    low, high = (np.median(curves[s][:, -1]) for s in (sigmas[0], sigmas[-1]))
+    worst = max(((s, curves[s][:, -1].max()) for s in sigmas), key=lambda pair: pair[1])
+    differs = (
+        f"the paper's method 'degraded gracefully with increasing noise'; ours: the median final "
+        f"rho goes from {low:.1f} m without noise to {high:.1f} m at {1000 * sigmas[-1]:.0f} mm "
+        f"({100 * (high / low - 1):+.0f} %); the worst single run ends at {worst[1]:.1f} m, at "
+        f"{1000 * worst[0]:.0f} mm (a seed that sticks: the medians are over seeds for this)"
     )
-    return [png, data], f"final rho by noise level (mean +- sd over seeds): {finals}"
+    return [png, data], shows, differs
 
 
 # -- Figs. 5 and 7: spreading -----------------------------------------------------------------
 
 
+def _uncovered_far(history, covered=0.03):
+    """The fraction of the table's targets left uncovered at the end that lie in its far
+    quarter (y > 0.1 m), where the grippers are."""
+    from scipy.spatial import cKDTree
+
+    from .experiments import table_targets
+
+    targets = table_targets()
+    distance, _ = cKDTree(history.points[-1]).query(targets)
+    uncovered = targets[distance > covered]
+    return float(np.mean(uncovered[:, 1] > 0.1)) if len(uncovered) else 0.0
+
+
 def _fig5(out, quick, results):
-    """Fig. 5: snapshots of the cloth spreading across the table, with lines from table
-    points to their closest cloth points, and a replay page."""
+    """Fig. 5: snapshots of the cloth spreading across the table (the first seed), with lines
+    from table points to their closest cloth points, a replay page, and numbers over seeds."""
     from .experiments import table_clearance, table_targets
     from .viz.scene import save_replay
     from .viz.snapshots import coverage_lines, snapshot_strip
 
-    (history,) = results
+    history = results[0]
     lines = coverage_lines(table_targets(), table=(0.2, 0.3))
     n = round(np.sqrt(history.points.shape[1]))
     frames = sorted({round(f) for f in np.linspace(0, len(history) - 1, 5)})
     fig = snapshot_strip(history, frames, grid=n, decorate=lines, azimuth=-120)
     png = _save(fig, out / "fig5-cloth-spreading.png")
     data = out / "fig5-cloth-spreading.npz"
-    np.savez_compressed(data, errors=history.errors, coverage=history.coverage)
+    np.savez_compressed(
+        data,
+        errors=np.stack([h.errors for h in results]),
+        coverage=np.stack([h.coverage for h in results]),
+        commands=history.commands,
+    )
     replay = save_replay(
         out / "fig5-cloth-spreading-replay.html", history, every=4, boxes=TABLE_BOX
     )
+    start = [h.coverage[0] for h in results]
+    end = [h.coverage[-1] for h in results]
+    turned = np.degrees(np.abs(history.commands[:, :, 3:]).sum(axis=0).max())
+    far = [_uncovered_far(h) for h in results]
     shows = (
-        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations: "
-        f"{100 * history.coverage[0]:.0f} % of the table covered at the start, "
-        f"{100 * history.coverage[-1]:.0f} % at the end (rho {history.errors[0]:.0f} -> "
-        f"{history.errors[-1]:.0f} m); the grippers stay at least "
-        f"{1000 * table_clearance(history).min():.1f} mm from the table"
+        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, median (range) over "
+        f"{len(results)} seeds: {_median(start, 0, 100)} % of the table covered at the start, "
+        f"{_median(end, 0, 100)} % at the end (rho {_median([h.errors[0] for h in results], 0)}"
+        f" -> {_median([h.errors[-1] for h in results], 0)} m); the grippers stay at least "
+        f"{1000 * min(table_clearance(h).min() for h in results):.1f} mm from the table; each "
+        f"gripper pinches 2 x 2 nodes and turns, the one that turns more by {turned:.0f} degrees "
+        f"in all (seed {SEEDS[quick][0]})"
     )
-    return [png, data, replay], shows
+    differs = (
+        f"the paper's cloth covered the table at low noise; ours, at the paper's k = 14 /m and "
+        f"no noise, covers {_median(end, 0, 100)} % of it; of the targets left uncovered, "
+        f"{_median(far, 0, 100)} % lie in the table's far quarter, where the grippers are"
+    )
+    return [png, data, replay], shows, differs
 
 
 def _cloth_sigmas(quick):
@@ -290,11 +389,22 @@ def _fig7(out, quick, results):
         lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
         extra=(coverage, "table covered (%)"),
     )
-    finals = ", ".join(
-        f"{1000 * s:.0f} mm: {coverage[s][:, -1].min():.0f}-{coverage[s][:, -1].max():.0f} %"
-        for s in sigmas
+    finals = ", ".join(f"{1000 * s:.0f} mm: {_median(coverage[s][:, -1], 0)} %" for s in sigmas)
+    # Diverged: ended with rho above where it started.
+    diverged = {s: int(np.sum(curves[s][:, -1] > curves[s][:, 0])) for s in sigmas}
+    shows = (
+        f"final coverage by noise level, median (range) over {len(seeds)} seeds: {finals}; "
+        f"runs that ended with rho above its start: "
+        + ", ".join(f"{1000 * s:.0f} mm: {diverged[s]}" for s in sigmas)
     )
-    return [png, data], f"final coverage by noise level (range over {len(seeds)} seeds): {finals}"
+    high = sigmas[-1]
+    differs = (
+        f"the paper's cloth diverged at high noise; ours diverged (ended with rho above its "
+        f"start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; more noise "
+        f"covers less: median {np.median(coverage[sigmas[0]][:, -1]):.0f} % without noise, "
+        f"{np.median(coverage[high][:, -1]):.0f} % at {1000 * high:.0f} mm"
+    )
+    return [png, data], shows, differs
 
 
 # -- Figs. 6 and 8: with a user ---------------------------------------------------------------
@@ -344,14 +454,41 @@ def _fig6(out, quick, results):
     np.savez_compressed(data, errors=history.errors, frames=np.array(frames))
     replay = save_replay(out / "fig6-collaborative-folding-replay.html", history, every=4)
     pairs = len(task.match)
+    gaps = [1000 * history.errors[p] / pairs for p in pauses]
     settled = ", ".join(f"{history.errors[p]:.2f}" for p in pauses)
-    worst = max(history.errors[p] for p in pauses)
     shows = (
         f"{n} x {n} cloth, two folds and the hand-off in {len(history)} iterations: rho (sum "
         f"over {pairs} matched pairs) at most {history.errors.max():.2f} m, and {settled} m at "
-        f"the ends of the user's pauses (a mean gap of at most {1000 * worst / pairs:.0f} mm)"
+        f"the ends of the user's {len(pauses)} pauses (a mean gap of "
+        + ", ".join(f"{gap:.0f}" for gap in gaps)
+        + " mm a pair)"
     )
-    return [png, data, replay], shows
+    differs = (
+        "the paper shows the error low when the user pauses before each re-grasp; ours at the "
+        "ends of the pauses is a mean gap of "
+        + ", ".join(f"{gap:.0f}" for gap in gaps)
+        + f" mm a pair, the largest at pause {int(np.argmax(gaps)) + 1} of {len(gaps)}; "
+        f"translation only, each gripper on one node (`collaborative_cloth` says why)"
+    )
+    return [png, data, replay], shows, differs
+
+
+def _most_stretched_side(history, size=0.5):
+    """Where the pair of largest strain lies, at the iteration of the largest strain: "the
+    user's side" (x < 0 at rest), "the robot's side" or "both sides"."""
+    from scipy.spatial.distance import pdist
+
+    n = round(np.sqrt(history.points.shape[1]))
+    xs = np.linspace(-size / 2, size / 2, n)
+    rest = np.c_[np.tile(xs, n), np.repeat(xs, n), np.zeros(n * n)]
+    D = pdist(rest)
+    strain = (pdist(history.points[int(np.argmax(history.stretch))]) - D) / D
+    i, j = np.triu_indices(n * n, k=1)
+    pair = int(np.argmax(strain))
+    user = rest[[i[pair], j[pair]], 0] < 0
+    return (
+        "the user's side" if user.all() else "the robot's side" if not user.any() else "both sides"
+    )
 
 
 def _fig8(out, quick, results):
@@ -364,7 +501,7 @@ def _fig8(out, quick, results):
 
     runs = dict(zip((True, False), results, strict=True))
     history = runs[True]
-    pulled = int(np.argmax(runs[False].stretch))
+    pulled = int(np.argmin(history.gripper_poses[:, 1, 0, 3]))  # the user's farthest pull
     frames = [0, pulled // 2, pulled, (pulled + len(history)) // 2, len(history) - 1]
     n = round(np.sqrt(history.points.shape[1]))
     fig = snapshot_strip(
@@ -387,53 +524,67 @@ def _fig8(out, quick, results):
     fig.tight_layout()
     strain = _save(fig, out / "fig8-stretching-strain.png", dpi=120)
     data = out / "fig8-stretching-compensation.npz"
-    np.savez_compressed(data, with_correction=runs[True].stretch, without=runs[False].stretch)
+    np.savez_compressed(
+        data,
+        with_correction=runs[True].stretch,
+        without=runs[False].stretch,
+        errors_with_correction=runs[True].errors,
+        errors_without=runs[False].errors,
+    )
     replay = save_replay(out / "fig8-stretching-compensation-replay.html", history, every=2)
     x = {flag: runs[flag].gripper_poses[pulled, 3, 0, 3] for flag in runs}
+    rho = history.errors
     shows = (
         f"largest strain {100 * runs[True].stretch.max():.0f} % with the correction, "
         f"{100 * runs[False].stretch.max():.0f} % without; at the user's farthest pull the "
-        f"robot's far gripper is at x = {x[True]:.2f} m with it, {x[False]:.2f} m (the "
-        f"mirror image) without; rho back to {runs[True].errors[-1]:.2f} m at the end"
+        f"robot's far gripper is at x = {x[True]:.2f} m with it, {x[False]:.2f} m without; "
+        f"rho {rho[0]:.2f} m at the start, {rho[pulled]:.2f} m at the farthest pull (peak "
+        f"{rho.max():.2f} m), {rho[-1]:.2f} m at the end"
     )
-    return [png, strain, data, replay], shows
+    ratio = rho[-1] / rho[0]
+    restored = ratio <= 2.0
+    side = _most_stretched_side(history)
+    differs = (
+        f"the paper says symmetry preservation is re-established once the user's gripper comes "
+        f"back; ours ends at rho {rho[-1]:.2f} m, {ratio:.1f} times its start of {rho[0]:.2f} m "
+        f"(after a peak of {rho.max():.2f} m): "
+        + ("re-established (within twice its start)" if restored else "not re-established")
+        + f"; the correction keeps the largest strain to {100 * runs[True].stretch.max():.0f} % "
+        f"(without it {100 * runs[False].stretch.max():.0f} %), which is still far above "
+        f"lambda / D; at its most, the most stretched pair is on {side}"
+    )
+    return [png, strain, data, replay], shows, differs
 
 
-DIFFERENCES = """## Where ours differ from the paper's
+CHOICES = """## Where ours differ from the paper's
+
+Our choices (the reasons are in the experiments' docstrings and in `book/notes.md`):
 
 - Units: the paper's lengths are Bullet units of 1/20 m; ours are metres (k 0.5 -> 10 /m,
   lambda 0.1 -> 0.005 m, beta 10 -> 200 /m for the rope; k 0.7 -> 14 /m for the cloth).
-- Cloth avoidance: the paper's beta, 100 per unit = 2000 /m, with our 2 mm steps made the
-  grippers oscillate and step through the table top; we use 400 /m (alpha * beta < 1).
+- Algorithm 2's push: the paper's xdot is a unit vector; by default ours is as long as the
+  task's own speed at the gripper's closest point (`push="speed"`), so that Eq. 13's two terms
+  are of one size in any units. `push="unit"` is the printed rule; chapter 4 runs both.
+- Cloth avoidance: the paper's beta, 100 per unit = 2000 /m, with our 2 mm steps gives
+  alpha * beta = 4; we use 400 /m (alpha * beta < 1, chapter 6).
 - Cloth: 15 x 15 nodes (the paper's code had 45 x 45), so a table target counts as covered
-  within 3 cm, not 1 cm. Folding and stretching use a 14 x 14 cloth held in the air.
-- Each curve is the mean and range over several seeds (the paper shows one run each): the
+  within 3 cm, not 1 cm. Each spreading gripper pinches the 2 x 2 nodes of its corner, so that
+  rotation (scaled by 50, as in Section V.B) takes part. Folding and stretching use a 14 x 14
+  cloth held in the air, stiffer and lighter than the spreading one (the softer one sags past
+  lambda), and translation only, each gripper on one node (`collaborative_cloth` says why).
+- Each curve is the median and range over several seeds (the paper shows one run each): the
   seed draws the sensor noise and where the object is first laid (within a few mm).
 - The user of Figs. 6 and 8 is a script (`experiments.ScriptedUser`), not a person; chapter 8
-  lets a person take over. The folding cloth is stiffer and lighter than the spreading one:
-  the softer cloth sags past lambda and Algorithm 1 then fights the sag.
-- Fig. 3: as in the paper, low k winds the rope and high k does not; but in 3D the k from 4 to
-  about 20 /m end close together, and one k near the boundary (24 /m) winds in some seeds and
-  not others, which a single run would hide.
-- Figs. 5 and 7: the paper's cloth covered the table at low noise and diverged at high noise.
-  Ours, at the paper's k = 14 /m, covers most of it (88 %) and no run diverged; more noise
-  only covers less. The uncovered targets lie along the far edge, between the grippers,
-  which stop just above the edge with the cloth bunched between them. At k = 7 /m the
-  grippers pull the cloth over the far edge instead and cover 99.6 % (one run, no noise:
-  `cloth_spreading(k=7.0)`).
-- Fig. 6: rho comes back down after the first fold and the laying-out of the folded edge, but
-  not after the second fold: with all four grippers at the plane the robot's half stays
-  about 2 cm a pair from its mirror image.
-- Fig. 8: the correction keeps the robot from mirroring the pull (its gripper moves toward
-  the centre, as in the paper), but the largest strain stays well above lambda / D: it is on
-  the user's side, which the robot cannot relieve.
+  lets a person take over.
+
+What the data shows against the paper's claims (computed when the figures are made):
 """
 
 
 # -- beyond the paper: tuning k online (chapter 10) ----------------------------------------
 
 TUNERS = ["fit", "ucb1", "kalman"]
-ROPE_KS = [4.0, 10.0, 40.0]  # Fig. 3's best, the paper's, Fig. 3's worst
+ROPE_KS = [4.0, 10.0, 40.0]  # Fig. 3's lowest and highest, and the paper's
 CLOTH_KS = [3.5, 7.0, 14.0, 28.0]  # around the paper's 14 /m
 
 
@@ -462,27 +613,31 @@ def _ext1(out, quick, results):
         histories = np.array(runs[task], dtype=object).reshape(len(keys), len(seeds))
         for i, (key, group) in enumerate(zip(keys, histories, strict=True)):
             values = np.stack([h.errors for h in group])
-            mean, low, high = sweeps.spread(values)
+            middle, low, high = sweeps.spread(values)
             style = "-" if isinstance(key, str) else "--"
             color = plt.cm.tab10(i)
-            ax.plot(mean, style, color=color, label=_label(key))
-            ax.fill_between(np.arange(len(mean)), low, high, color=color, alpha=0.2, lw=0)
+            ax.plot(middle, style, color=color, label=_label(key))
+            ax.fill_between(np.arange(len(middle)), low, high, color=color, alpha=0.2, lw=0)
             arrays[f"{task}_{key}_errors"] = values
             arrays[f"{task}_{key}_k"] = np.stack([h.k for h in group])
             final = values[:, -1]
-            rows.append((task, key, final.mean(), np.ptp(final), np.mean([h.k for h in group])))
+            coverage = np.median([h.coverage[-1] for h in group])
+            k_used = np.median([h.k.mean() for h in group])
+            rows.append((task, key, np.median(final), np.ptp(final), k_used, coverage))
         ax.set(xlabel="iteration", ylabel="rho (m)", title=f"{task}: fixed k (dashed), tuned")
         ax.legend(fontsize=7, ncol=2)
-    fig.suptitle(f"mean and range over {len(seeds)} seeds", fontsize=9)
+    fig.suptitle(f"median and range over {len(seeds)} seeds", fontsize=9)
     fig.tight_layout()
     png = _save(fig, out / "ext1-k-tuning.png", dpi=120)
     data = out / "ext1-k-tuning.npz"
     np.savez_compressed(data, **arrays)
     table = out / "ext1-k-tuning.csv"
     with open(table, "w") as file:
-        file.write("task,k,final_rho_mean_m,final_rho_range_m,mean_k_used\n")
-        for task, key, mean, spread, k_used in rows:
-            file.write(f"{task},{key},{mean:.2f},{spread:.2f},{k_used:.2f}\n")
+        file.write(
+            "task,k,final_rho_median_m,final_rho_range_m,median_mean_k_used,final_coverage_median\n"
+        )
+        for task, key, median, spread, k_used, coverage in rows:
+            file.write(f"{task},{key},{median:.2f},{spread:.2f},{k_used:.2f},{coverage:.3f}\n")
 
     def best(task, tuned):
         pool = [r for r in rows if r[0] == task and isinstance(r[1], str) == tuned]
@@ -492,10 +647,17 @@ def _ext1(out, quick, results):
     for task in methods:
         fixed, tuned = best(task, False), best(task, True)
         parts.append(
-            f"{task}: best fixed k = {fixed[1]:g} /m ends at rho {fixed[2]:.1f} m, the best "
-            f"tuner ({tuned[1]}, mean k {tuned[4]:.1f}) at {tuned[2]:.1f} m"
+            f"{task}: best fixed k = {fixed[1]:g} /m ends at a median rho of {fixed[2]:.1f} m, "
+            f"the best tuner ({tuned[1]}, median k {tuned[4]:.1f}) at {tuned[2]:.1f} m"
         )
-    return [png, data, table], "; ".join(parts) + " (all rows in the csv)"
+    shows = f"over {len(seeds)} seeds: " + "; ".join(parts) + " (all rows in the csv)"
+    cloth = {r[1]: r for r in rows if r[0] == "cloth"}
+    fixed = best("cloth", False)
+    differs = (
+        f"not in the paper; on the cloth the best fixed k is {fixed[1]:g} /m (median coverage "
+        f"{100 * fixed[5]:.0f} %), against {100 * cloth[14.0][5]:.0f} % at the paper's 14 /m"
+    )
+    return [png, data, table], shows, differs
 
 
 # -- beyond the paper: the finite-difference Jacobian (chapter 11) --------------------------
@@ -510,7 +672,7 @@ def _fd_runs(quick):
             {"which": which, "sizes": FD_SIZES[quick], "history": 3 if quick else 10, "seed": s},
         )
         for which in ("rope", "cloth")
-        for s in SEEDS[quick]
+        for s in FD_SEEDS[quick]
     ]
 
 
@@ -520,38 +682,47 @@ def _ext2(out, quick, results):
     import matplotlib.pyplot as plt
 
     sizes = np.array(FD_SIZES[quick])
-    seeds = len(SEEDS[quick])
+    seeds = len(FD_SEEDS[quick])
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
-    lines, arrays = [], {"sizes": sizes}
+    lines, arrays, ratios = [], {"sizes": sizes}, []
     for i, which in enumerate(("rope", "cloth")):
         studies = results[i * seeds : (i + 1) * seeds]
         fd = np.array([study["fd"] for study in studies])
         rigidity = np.array([study["rigidity"] for study in studies])
-        mean, low, high = sweeps.spread(fd)
+        middle, low, high = sweeps.spread(fd)
         color = plt.cm.tab10(i)
-        ax.plot(sizes, mean, "o-", color=color, label=f"{which}: finite differences")
+        ax.plot(sizes, middle, "o-", color=color, label=f"{which}: finite differences")
         ax.fill_between(sizes, low, high, color=color, alpha=0.2, lw=0)
-        ax.axhline(rigidity.mean(), color=color, ls="--", label=f"{which}: diminishing rigidity")
-        seconds = np.mean([c["seconds"] for study in studies for c in study["cost"]])
+        ax.axhline(
+            np.median(rigidity), color=color, ls="--", label=f"{which}: diminishing rigidity"
+        )
+        seconds = np.median([c["seconds"] for study in studies for c in study["cost"]])
         steps = studies[0]["cost"][0]["steps"]
-        dr_seconds = np.mean([study["rigidity_seconds"] for study in studies])
+        dr_seconds = np.median([study["rigidity_seconds"] for study in studies])
         arrays[f"{which}_fd"], arrays[f"{which}_rigidity"] = fd, rigidity
-        best = sizes[int(np.argmin(mean))]
+        best = sizes[int(np.argmin(middle))]
+        ratios.append((which, middle.max() / middle.min()))
         lines.append(
-            f"{which}: finite differences err {mean.min():.2f} at best (h = {1000 * best:g} mm), "
-            f"{mean.max():.2f} at worst, against {rigidity.mean():.2f} for diminishing rigidity; "
-            f"one finite-difference J costs {steps} simulation steps, {seconds:.1f} s, against "
-            f"{1000 * dr_seconds:.2f} ms"
+            f"{which}: finite differences err {middle.min():.2f} at best (h = {1000 * best:g} "
+            f"mm), {middle.max():.2f} at worst, against {np.median(rigidity):.2f} for diminishing "
+            f"rigidity; one finite-difference J costs {steps} simulation steps, {seconds:.1f} s, "
+            f"against {1000 * dr_seconds:.2f} ms"
         )
     ax.set(xscale="log", xlabel="perturbation h (m)", ylabel="relative prediction error")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7)
-    ax.set_title(f"mean and range over {seeds} seeds", fontsize=9)
+    ax.set_title(f"median and range over {seeds} seeds", fontsize=9)
     fig.tight_layout()
     png = _save(fig, out / "ext2-finite-difference.png", dpi=120)
     data = out / "ext2-finite-difference.npz"
     np.savez_compressed(data, **arrays)
-    return [png, data], "; ".join(lines)
+    shows = f"medians over {seeds} seeds: " + "; ".join(lines)
+    differs = (
+        "the paper found finite differences 'very sensitive to the size of the perturbation "
+        "applied'; ours: the worst h errs "
+        + ", ".join(f"{ratio:.1f} times the best on the {which}" for which, ratio in ratios)
+    )
+    return [png, data], shows, differs
 
 
 FIGURES = [
@@ -566,7 +737,7 @@ FIGURES = [
         "fig2",
         "Snapshots of the rope winding around a cylinder",
         "experiments.rope_winding (chapter 6)",
-        lambda quick: [_rope(quick)],
+        _every_seed(_rope),
         _fig2,
     ),
     Figure(
@@ -587,7 +758,7 @@ FIGURES = [
         "fig5",
         "Snapshots of the cloth spreading across a table",
         "experiments.cloth_spreading (chapter 7)",
-        lambda quick: [_spreading(quick)],
+        _every_seed(_spreading),
         _fig5,
     ),
     Figure(
@@ -683,13 +854,16 @@ def _parse(argv):
 
 
 def _index(made, quick, previous=""):
-    """The index of figures/: a row per figure. A figure not made in this run keeps the row
-    an earlier run wrote for it (in `previous`, the old index), so `--only` updates rows."""
-    earlier = {}
+    """The index of figures/: a row per figure, then where ours differ from the paper's, a
+    line per figure. A figure not made in this run keeps the row and the line an earlier run
+    wrote for it (in `previous`, the old index), so `--only` updates rows."""
+    earlier, earlier_differs = {}, {}
     for line in previous.splitlines():
         cells = line.split(" | ")
         if line.startswith(("| fig", "| ext")) and len(cells) >= 3:
             earlier[cells[0][2:]] = line
+        if line.startswith("- **") and "**: " in line:
+            earlier_differs[line[4 : line.index("**: ")]] = line
     lines = [
         "# The paper's figures, regenerated",
         "",
@@ -699,17 +873,21 @@ def _index(made, quick, previous=""):
         "| figure | the paper's caption | ours | what ours shows |",
         "| --- | --- | --- | --- |",
     ]
+    differs = []
     for figure in FIGURES:
         if figure.name in made:
-            paths, shows = made[figure.name]
+            paths, shows, compared = made[figure.name]
             status = ", ".join(f"`{Path(path).name}`" for path in paths) + f" | {shows}"
+            differs.append(f"- **{figure.name}**: {compared}")
         elif figure.name in earlier:
             lines.append(earlier[figure.name])
+            if figure.name in earlier_differs:
+                differs.append(earlier_differs[figure.name])
             continue
         else:
             status = f"not made yet | made by {figure.made_by}; not requested in this run"
         lines.append(f"| {figure.name} | {figure.caption} | {status} |")
-    return "\n".join(lines) + "\n\n" + DIFFERENCES
+    return "\n".join(lines) + "\n\n" + CHOICES + "\n" + "\n".join(differs) + "\n"
 
 
 def main(argv=None):
@@ -741,7 +919,7 @@ def main(argv=None):
             print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name][0])}")
     index = out / "README.md"
     previous = index.read_text() if index.exists() else ""
-    index.write_text(_index(made, args.quick, previous.split("\n## ")[0]))
+    index.write_text(_index(made, args.quick, previous))
     print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
     return 0
 

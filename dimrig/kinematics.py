@@ -32,7 +32,7 @@ def apply_twist(gripper_pose, twist):
 
     t <- t + v and R <- R expm([w]x). The paper prints MoveToConfiguration(q_t - qdot);
     with J = dP/dq and qdot = J+ Pdot the step that moves the points along Pdot is
-    q_t + qdot, which is what this applies (NOTES.md).
+    q_t + qdot, which is what this applies (book/notes.md, 'Misprints').
 
     >>> pose = apply_twist(np.eye(4), [0.1, 0, 0, 0, 0, np.pi / 2])
     >>> np.round(pose[:3, 3], 6).tolist(), np.round(pose[:3, 0], 6).tolist()

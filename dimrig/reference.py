@@ -1,7 +1,7 @@
 """Algorithms 1-3 transcribed line by line, loops and all, for reading and for checking.
 
 This is the paper's pseudocode as Python: one loop per "for", one statement per line, with
-the four fixes of NOTES.md marked where they are made. It is slow on purpose (Algorithm 1
+the fixes of book/notes.md ('Misprints') marked where made. It is slow on purpose (Algorithm 1
 visits every pair of points in Python); the library's vectorised functions are what
 everything uses, and the tests check that the two agree. It imports numpy only and none of
 the library, so that agreement means something.
@@ -52,7 +52,7 @@ def stretching_correction(E, D, lam, points):
     Delta = E - D  # line 2
     for i in range(P):  # line 3
         for j in range(i, P):  # line 4
-            if Delta[i, j] - lam > 0:  # line 5; printed "< 0", a misprint (NOTES.md)
+            if Delta[i, j] - lam > 0:  # line 5; printed "< 0" (book/notes.md, 'Misprints')
                 v = Delta[i, j] * (points[j] - points[i])  # line 6
                 P_s[i] = P_s[i] + 0.5 * v  # line 7
                 P_s[j] = P_s[j] - 0.5 * v  # line 8
@@ -96,12 +96,15 @@ def controller_step(
     rotation_scale=1.0,
     lever="grasp",
     dofs=(0, 1, 2, 3, 4, 5),
+    push="unit",
 ):
     """Algorithm 3, lines 7-18: one command (G, 6) from the sensed state.
 
     `dofs` are the twist components the grippers can move (without rotation, the first
     three); the solve and the avoidance use those columns only. closest[g] is the pair
-    (p_gripper, p_obstacle) for gripper g, or None.
+    (p_gripper, p_obstacle) for gripper g, or None. `push="unit"` keeps Algorithm 2's
+    xdot = v / |v| as printed; `push="speed"` makes it as long as the task's own speed at
+    p_g, the library's default (see dimrig.avoid_obstacle).
     """
     G = len(grasped)
     dofs = [n for n in dofs if rotation or n < 3]
@@ -123,8 +126,8 @@ def controller_step(
         J_p = J_p[:, dofs]
         J_p_inverse = np.linalg.pinv(J_p)
         q_g = qdot[[6 * g + n for n in dofs]]
-        # The push is as long as the speed the task gives p_g (see dimrig.avoid_obstacle).
-        xdot = xdot * np.linalg.norm(J_p @ q_g)
+        if push == "speed":  # not the paper's: as long as the task's speed at p_g
+            xdot = xdot * np.linalg.norm(J_p @ q_g)
         q_g = (
             gamma * (J_p_inverse @ xdot + (np.eye(len(dofs)) - J_p_inverse @ J_p) @ q_g)
             + (1 - gamma) * q_g
@@ -149,12 +152,13 @@ def main_loop(
     lever="grasp",
     noise=0.0,
     seed=0,
+    push="unit",
 ):
     """Algorithm 3, MainLoop(D, O, alpha, beta, lambda), for `iterations` passes.
 
     Returns rho on the true points at the start of each pass. Line 19 is the world's
     move_grippers, which moves each gripper to q_t + qdot: printed "q_t - qdot", a
-    misprint (NOTES.md).
+    misprint (book/notes.md, 'Misprints').
     """
     rng = np.random.default_rng(seed)
     errors = []
@@ -181,6 +185,7 @@ def main_loop(
             rotation_scale,
             lever,
             dofs=tuple(world.dofs),
+            push=push,
         )  # lines 7-18
         errors.append(task.error(true_points, task.targets(true_points)))
         world.move_grippers(qdot)  # line 19

@@ -71,7 +71,7 @@ def stretching_correction(points, D, lam):
 
     Misprint: Algorithm 1 prints the condition "Delta_ij - lambda < 0", which would fire on
     every pair that is *not* stretched and push points apart. This fires on
-    Delta_ij - lambda > 0, as the paper's text and the 2013 experiment code do (NOTES.md).
+    Delta_ij - lambda > 0, as the paper's text and the 2013 code do (book/notes.md, 'Misprints').
 
     >>> from dimrig import geodesic_distances
     >>> D = geodesic_distances([[0, 0, 0], [1, 0, 0]])

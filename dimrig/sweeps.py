@@ -267,6 +267,7 @@ def _bar(total, label):
 
 
 def spread(values):
-    """(mean, low, high) over the first axis: the curves drawn over seeds."""
+    """(median, low, high) over the first axis: the curves drawn over seeds. The median, not
+    the mean, so that one seed that sticks moves the line no more than any other."""
     values = np.asarray(values, dtype=float)
-    return values.mean(axis=0), values.min(axis=0), values.max(axis=0)
+    return np.median(values, axis=0), values.min(axis=0), values.max(axis=0)

@@ -72,3 +72,25 @@ def test_avoidance_in_a_planar_subspace_keeps_the_other_components_zero():
     )
     assert blended[[2, 3, 4]].tolist() == [0, 0, 0]
     assert blended[0] > 0  # pushed back along +x, away from the obstacle at -x
+
+
+def test_the_printed_unit_push_is_one_metre_long_whatever_the_task_asks():
+    """push="unit" is Algorithm 2 as printed: in contact (gamma = 1) the gripper's closest
+    point moves away at 1 m per step, however fast or slow the task's command is; the
+    default push scales with the task, so the blend is homogeneous in qdot."""
+    rng = np.random.default_rng(4)
+    pose, p_gripper, p_obstacle = _scene(rng)
+    away = (p_gripper - p_obstacle) / np.linalg.norm(p_gripper - p_obstacle)
+    J_p = dimrig.point_jacobian(pose, p_gripper)
+    qdot = rng.normal(size=6)
+    for size in (1e-3, 1.0, 1e3):
+        unit = dimrig.avoid_obstacle(size * qdot, pose, p_gripper, p_obstacle, 0.0, push="unit")
+        np.testing.assert_allclose(J_p @ unit, away, atol=1e-9)
+        speed = dimrig.avoid_obstacle(size * qdot, pose, p_gripper, p_obstacle, 0.0)
+        np.testing.assert_allclose(J_p @ speed, np.linalg.norm(J_p @ (size * qdot)) * away)
+    half = np.log(2) / np.linalg.norm(p_gripper - p_obstacle)
+    big, small = (
+        dimrig.avoid_obstacle(s * qdot, pose, p_gripper, p_obstacle, half, push="unit")
+        for s in (1e3, 1e-3)
+    )
+    assert not np.allclose(big / 1e3, small / 1e-3)  # the printed rule depends on the scale

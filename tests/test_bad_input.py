@@ -141,6 +141,11 @@ CASES = {
     "controller alpha": (lambda: controller(alpha=-0.1), "alpha must be > 0"),
     "controller alpha nan": (lambda: controller(alpha=np.nan), "alpha must be finite"),
     "controller lever": (lambda: controller(lever="tip"), "lever must be"),
+    "controller push": (lambda: controller(push="far"), 'push must be "speed" or "unit"'),
+    "avoid push": (
+        lambda: dimrig.avoid_obstacle(np.zeros(6), POSE, [0, 0, 0], [1, 0, 0], 1.0, push=1.0),
+        "push must be",
+    ),
     "controller dofs": (lambda: controller(dofs=(1, 1)), "dofs must hold distinct"),
     "controller dofs empty": (lambda: controller(dofs=()), "dofs must be a non-empty"),
     "controller dofs rotation off": (

@@ -59,3 +59,6 @@ def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
     assert "fig4-rope-winding-noise.png" in index
     assert "| fig5 | Snapshots of the cloth spreading across a table | not made yet |" in index
     assert index.count("## Where ours differ") == 1
+    # each made figure's comparison with the paper, computed from its runs, is kept too
+    assert index.count("- **fig1**: ") == 1 and index.count("- **fig4**: ") == 1
+    assert "- **fig5**" not in index

@@ -4,12 +4,14 @@ with the paper's claims asserted from quick runs."""
 import numpy as np
 import pytest
 
+import dimrig
 from dimrig import History
 from dimrig.experiments import (
     ScriptedUser,
     cloth_spreading,
     collaborative_cloth,
     collaborative_folding,
+    corner_patch,
     folding_plan,
     regrasp,
     stretching_compensation,
@@ -138,9 +140,45 @@ def test_the_grippers_never_touch_the_table(spreading):
     assert np.all(spreading.clearance > 0)  # Bullet's closest points agree
 
 
-def test_rotation_is_used_and_scaled(spreading):
+def _rotation_columns(history, pinch, rotation_scale=50.0):
+    """The largest entry of the rotation columns of J over a spreading run, recomputed from
+    its sensed state with the controller's own settings."""
+    n = round(np.sqrt(history.points.shape[1]))
+    xs = np.linspace(0.0, 0.5, n)
+    grid = np.c_[np.tile(xs, n), np.repeat(xs, n), np.zeros(n * n)]  # the rest shape
+    D = dimrig.geodesic_distances(grid)
+    grasped = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]
+    largest = 0.0
+    for points, poses in zip(history.points[::10], history.gripper_poses[::10], strict=True):
+        J = dimrig.jacobian(points, poses, grasped, D, 14.0, rotation_scale=rotation_scale)
+        largest = max(largest, np.abs(J.reshape(-1, 2, 6)[:, :, 3:]).max())
+    return largest
+
+
+def test_the_grippers_pinch_a_patch_so_rotation_takes_part(spreading):
+    """Section V.B uses rotation: with each gripper on a 2 x 2 patch the lever arms of Eq. 6
+    are not zero, so neither are J's rotation columns, and the commands turn the grippers."""
+    assert _rotation_columns(spreading, pinch=2) > 0.1  # ~0.9 with the scaling by 50
     turning = np.abs(spreading.commands[:, :, 3:]).max()
-    assert 0 < turning < np.abs(spreading.commands[:, :, :3]).max()
+    assert 1e-4 < turning < np.abs(spreading.commands[:, :, :3]).max()
+
+
+def test_turning_rotation_off_changes_the_spreading(spreading):
+    translating = cloth_spreading(quick=True, rotation=False)
+    assert np.abs(translating.commands[:, :, 3:]).max() == 0
+    gap = np.abs(translating.errors - spreading.errors).max()
+    assert gap > 0.5, gap  # metres of rho: the turns moved the cloth
+
+
+def test_corner_patch_is_the_pinch_at_each_corner():
+    n = 5
+    assert corner_patch(n, 0).tolist() == [0, 1, 5, 6]
+    assert corner_patch(n, 24, pinch=3).tolist() == [12, 13, 14, 17, 18, 19, 22, 23, 24]
+    assert corner_patch(n, 20, pinch=1).tolist() == [20]
+    with pytest.raises(ValueError, match="corner"):
+        corner_patch(n, 7)
+    with pytest.raises(ValueError, match="pinch"):
+        corner_patch(n, 0, pinch=6)
 
 
 @pytest.fixture(scope="module")

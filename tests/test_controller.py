@@ -22,13 +22,15 @@ def _cloth_scene(rng, n=5):
 
 
 @settings(max_examples=25, deadline=None)
-@given(seeds, st.sampled_from(["grasp", "point"]), st.booleans())
-def test_fast_step_agrees_with_the_literal_algorithm_3(seed, lever, rotation):
+@given(
+    seeds, st.sampled_from(["grasp", "point"]), st.booleans(), st.sampled_from(["speed", "unit"])
+)
+def test_fast_step_agrees_with_the_literal_algorithm_3(seed, lever, rotation, push):
     rng = np.random.default_rng(seed)
     D, grasped, points, poses, desired, closest = _cloth_scene(rng)
     params = dict(k=rng.uniform(0, 10), lam=0.005, beta=rng.uniform(0, 100), alpha=0.2)
     controller = dimrig.Controller(
-        D, grasped, **params, rotation=rotation, lever=lever, rotation_scale=2.0
+        D, grasped, **params, rotation=rotation, lever=lever, rotation_scale=2.0, push=push
     )
     fast = controller.step(points, poses, desired, closest)
     literal = reference.controller_step(
@@ -42,6 +44,7 @@ def test_fast_step_agrees_with_the_literal_algorithm_3(seed, lever, rotation):
         rotation=rotation,
         rotation_scale=2.0,
         lever=lever,
+        push=push,
     )
     np.testing.assert_allclose(fast, literal, atol=1e-9)
 
@@ -96,7 +99,18 @@ def test_planar_dofs_solve_over_those_columns_only():
     J = planar.jacobian(rest, pose)[:, [0, 1, 5]]
     np.testing.assert_allclose(qdot[0, [0, 1, 5]], np.linalg.pinv(J) @ desired.ravel())
     literal = reference.controller_step(
-        rest, pose, desired, D, [[0]], 2.0, 0.01, 0.0, 1.0, lever="point", dofs=(0, 1, 5)
+        rest,
+        pose,
+        desired,
+        D,
+        [[0]],
+        2.0,
+        0.01,
+        0.0,
+        1.0,
+        lever="point",
+        dofs=(0, 1, 5),
+        push="speed",
     )
     np.testing.assert_allclose(qdot, literal, atol=1e-12)
 

@@ -97,6 +97,7 @@ def test_run_is_the_literal_main_loop():
             lever="point",
             noise=noise,
             seed=3,
+            push="speed",
         )
         np.testing.assert_allclose(history.errors, errors, rtol=1e-9)
 

@@ -9,17 +9,36 @@ from ..tasks import Coverage, Symmetry
 from ..tuning import tuner
 from ..worlds import BulletCloth
 
-TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (NOTES)
+TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (book/notes.md, 'From the 2013 code')
 TABLE_TOP = 0.3
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
 GRIPPER_RADIUS = 0.005
 
 
 def table_targets(half=TABLE_HALF, top=TABLE_TOP, step=0.0125):
-    """The table top sampled every `step` metres (1.25 cm, NOTES): the spreading targets."""
+    """The table top sampled every `step` metres (1.25 cm, book/notes.md): the spreading targets."""
     xs = np.arange(-half, half + 1e-9, step)
     x, y = np.meshgrid(xs, xs)
     return np.c_[x.ravel(), y.ravel(), np.full(x.size, top)]
+
+
+def corner_patch(n, corner, pinch=2):
+    """The `pinch` x `pinch` nodes of an n x n cloth at one of its corner nodes: what a gripper
+    pinching that corner holds. `pinch=1` is the corner node alone.
+
+    >>> corner_patch(4, 15).tolist()            # the far right corner of a 4 x 4 grid
+    [10, 11, 14, 15]
+    """
+    n = _checks.count(n, "n", minimum=2)
+    pinch = _checks.count(pinch, "pinch")
+    if pinch > n:
+        raise ValueError(f"pinch must be at most n = {n}, got {pinch}")
+    if corner not in _corners(n):
+        raise ValueError(f"corner must be a corner node of the {n} x {n} grid, got {corner!r}")
+    column, row = corner % n, corner // n
+    columns = range(column, column + pinch) if column == 0 else range(column - pinch + 1, n)
+    rows = range(row, row + pinch) if row == 0 else range(row - pinch + 1, n)
+    return np.array(sorted(j * n + i for j in rows for i in columns))
 
 
 def cloth_spreading(
@@ -34,15 +53,24 @@ def cloth_spreading(
     beta=400.0,
     alpha=0.002,
     covered=0.03,
+    rotation=True,
     rotation_scale=50.0,
+    pinch=2,
     jitter=0.0,
 ):
     """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
 
     The cloth starts flat, 3 cm above the table top and mostly off its near side (y < -0.2),
-    and drapes over the edge when it settles; the grippers hold the two corners of its far
+    and drapes over the edge when it settles; the grippers pinch the two corners of its far
     edge, which is over the table, and the targets are the table top (`table_targets`).
-    Rotation is on, with the rotation columns of J scaled by 50 (Section V.B).
+
+    Rotation is on, with the rotation columns of J scaled by 50 (Section V.B). Each gripper
+    holds the `pinch` x `pinch` nodes at its corner (`corner_patch`) and sits at their
+    centre, so Eq. 6's lever arms c(i, g) - v^g are the patch's half-spacing, not zero, and
+    turning a gripper moves the cloth: the rotation columns of J are non-zero and the
+    commands turn the grippers. With `pinch=1` a gripper sits on its one node, the lever arm
+    is zero, and so are the rotation columns: rotation then does nothing (but amplify
+    sensor noise, scaled by 50). `rotation=False` leaves rotation out.
 
     The paper's parameters in metres: k 0.7 -> 14 /m, lambda 0.1 -> 0.005 m. Its beta,
     100 -> 2000 /m, stops a gripper 0.35 mm from the table, and with steps of 2 mm
@@ -57,7 +85,7 @@ def cloth_spreading(
     if iterations is None:
         iterations = 120 if quick else choose(400, 40)
     task = Coverage(table_targets(), covered=covered)
-    grasp = [[n * (n - 1)], [n * n - 1]]  # the far edge's corners
+    grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
     table = (0.0, 0.0, TABLE_HALF, TABLE_HALF, TABLE_TOP)
     corner = (-CLOTH_SIZE / 2, -0.6)
     with BulletCloth(
@@ -78,7 +106,7 @@ def cloth_spreading(
             lam=lam,
             beta=beta,
             alpha=alpha,
-            rotation=True,
+            rotation=rotation,
             rotation_scale=rotation_scale,
         )
         return run(world, task, controller, iterations, noise=noise, seed=seed, tuner=tuning)
@@ -181,17 +209,33 @@ def _corners(n):
     return 0, n * (n - 1), n - 1, n * n - 1
 
 
-def collaborative_cloth(n=14, height=0.8, *, k=14.0, lam=0.005, alpha=0.01, correction=True):
+def collaborative_cloth(
+    n=14,
+    height=0.8,
+    *,
+    k=14.0,
+    lam=0.005,
+    alpha=0.01,
+    correction=True,
+    rotation=False,
+    pinch=1,
+):
     """The set-up of Sections V.C and V.D: (world, task, controller).
 
     A 0.5 m cloth of n x n nodes held flat in the air at its four corners, and left to
     settle: the user's grippers 0 and 1 on its left edge (x < 0; 0 the near corner), the
     robot's 2 and 3 on its right edge. The task is `Symmetry` about the fixed plane x = 0,
-    halfway between them. The robot's controller moves grippers 2 and 3, translation only:
-    each gripper holds a node or two at its centre, so its rotation barely moves the cloth.
-    The only obstacle is the floor, far below: at beta = 200 /m its gamma is e^-160. No
-    avoidance between grippers (the paper's hand-off needs them to meet). Close the world
-    when done (`with world:`).
+    halfway between them. The robot's controller moves grippers 2 and 3. The only obstacle is
+    the floor, far below: at beta = 200 /m its gamma is e^-160. No avoidance between grippers
+    (the paper's hand-off needs them to meet). Close the world when done (`with world:`).
+
+    Translation only, a departure from Section V.C (which used rotation, unscaled): each
+    gripper holds its corner node alone (`pinch=1`), so its rotation columns are zero and the
+    controller is told so (`rotation=False`). We tried the paper's way, each gripper pinching
+    the 2 x 2 nodes of its corner with rotation on (`pinch=2, rotation=True`): hanging from
+    those patches pybullet's cloth comes apart when the user pulls (Section V.D's largest
+    strain passes 4, with or without Algorithm 1, against 1.2 without it here), and the folding
+    run's rho peaks at about 15 m against 2 m. Both options stay, to measure that.
 
     The cloth is stiffer and lighter than the spreading one (springs 100, not 40; 0.1 kg,
     not 0.2): hung from its corners, the default cloth sags by 19 % strain, far past
@@ -202,7 +246,7 @@ def collaborative_cloth(n=14, height=0.8, *, k=14.0, lam=0.005, alpha=0.01, corr
     world = BulletCloth(
         n=n,
         size=CLOTH_SIZE,
-        grasp=[[corner] for corner in _corners(n)],
+        grasp=[corner_patch(n, corner, pinch) for corner in _corners(n)],
         corner=(-CLOTH_SIZE / 2, -CLOTH_SIZE / 2),
         height=height,
         stiffness=100.0,
@@ -218,7 +262,7 @@ def collaborative_cloth(n=14, height=0.8, *, k=14.0, lam=0.005, alpha=0.01, corr
             lam=lam,
             alpha=alpha,
             beta=200.0,
-            rotation=False,
+            rotation=rotation,
             correction=correction,
         )
     except Exception:
@@ -270,22 +314,22 @@ def folding_plan(n=14, height=0.8, size=CLOTH_SIZE, pause=40):
     return plan
 
 
-def collaborative_folding(
-    *, user=None, iterations=None, seed=0, quick=False, n=14, k=14.0, lam=0.005, alpha=0.01
-):
+def collaborative_folding(*, user=None, iterations=None, seed=0, quick=False, n=14, **cloth):
     """Fold a cloth twice with a user, by symmetry preservation (Section V.C).
 
     The set-up is `collaborative_cloth`. `user=None` is the `ScriptedUser` with
     `folding_plan`, run through to the hand-off (`quick`: twice the speed, half the pauses);
-    any object with `n_grippers`, `done` and `twists(world)` can take its place. Returns the
-    History; its rows have every gripper, the user's first.
+    any object with `n_grippers`, `done` and `twists(world)` can take its place. `cloth` are
+    `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch: translation only by
+    default, and its docstring says why). Returns the History; its rows have every gripper,
+    the user's first.
     """
     if user is None:
         pause, speed = (20, 0.006) if quick else (40, 0.003)
         user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
     if iterations is None:
         iterations = 2000  # the user decides when it is over
-    world, task, controller = collaborative_cloth(n, k=k, lam=lam, alpha=alpha)
+    world, task, controller = collaborative_cloth(n, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user)
 
@@ -305,7 +349,7 @@ def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
 
 
 def stretching_compensation(
-    *, correction=True, iterations=None, seed=0, quick=False, n=14, k=14.0, lam=0.005, alpha=0.01
+    *, correction=True, iterations=None, seed=0, quick=False, n=14, **cloth
 ):
     """The user pulls the cloth past what it allows (Section V.D, Fig. 8).
 
@@ -313,13 +357,13 @@ def stretching_compensation(
     `stretching_plan`. With the correction (Algorithm 1) the robot's far
     gripper gives way toward the centre instead of mirroring the pull; `correction=False`
     leaves Algorithm 1 out, and the cloth overstretches. History.stretch is the largest
-    strain. The whole plan takes 200 iterations, a few seconds: `quick` changes nothing.
+    strain. `cloth` are `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch). The
+    whole plan takes 200 iterations, a few seconds: `quick`
+    changes nothing.
     """
     user = ScriptedUser(stretching_plan(), speed=0.003)
     if iterations is None:
         iterations = 2000
-    world, task, controller = collaborative_cloth(
-        n, k=k, lam=lam, alpha=alpha, correction=correction
-    )
+    world, task, controller = collaborative_cloth(n, correction=correction, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user)

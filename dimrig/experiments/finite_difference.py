@@ -4,7 +4,7 @@ Section IV.A says that estimating J by perturbing each gripper degree of freedom
 simulator is unreliable, sensitive to the perturbation size and slow. Here it is measured.
 Column j of J is the points' displacement after a command of h along degree of freedom j,
 divided by h, each from the same state. Bullet cannot save a deformable world's state
-(NOTES), so every column restarts the world: a fresh world from `make_world`, the commands
+(book/notes.md, 'pybullet'), so every column restarts the world: a fresh world, the commands
 so far replayed (pybullet is deterministic), then the perturbation. That is the cost.
 """
 

@@ -23,7 +23,7 @@ def cylinder_targets(
     rope_radius=ROPE_RADIUS,
 ):
     """The cylinder's side (no caps) sampled every `step` radians around and at `levels`
-    heights, at the radius plus half the rope's radius (Section V.A; NOTES)."""
+    heights, at the radius plus half the rope's radius (book/notes.md, 'From the 2013 code')."""
     angles = np.arange(0.0, 2 * np.pi, step)
     heights = (np.arange(levels) + 0.5) * height / levels
     a, h = np.meshgrid(angles, heights)

@@ -218,7 +218,7 @@ class BulletRope(BulletWorld):
     point-to-point constraints, `length` metres long, lying on a table along +x from
     `start` (x, y), moved by a seeded Gaussian `jitter` (metres) if asked. `grasp` holds the
     capsule indices held, one gripper each; `cylinder` is an optional (x, y, radius, height)
-    obstacle. Defaults from NOTES: 1.25 m, 50 capsules of 1 cm radius.
+    obstacle. Defaults: 1.25 m, 50 capsules of 1 cm radius (book/notes.md, 'Units').
 
     >>> with BulletRope(n=10, length=0.25) as rope:
     ...     rope.sense_points().shape, rope.gripper_poses().shape
@@ -372,7 +372,7 @@ class BulletCloth(BulletWorld):
     along +x then +y (node j * n + i). `grasp` holds the node indices of each gripper
     (default: the two corners of the first row). `table` is an optional box
     (x, y, half width, half depth, height) standing on the floor. Soft bodies need
-    pybullet's deformable world; NOTES: masses much below 0.1 kg go unstable.
+    pybullet's deformable world; a 0.01 kg cloth goes unstable (book/notes.md, 'pybullet').
 
     >>> with BulletCloth(n=5, size=0.2) as cloth:
     ...     cloth.sense_points().shape, len(cloth.grasped)
