@@ -24,7 +24,8 @@ class ArmController:
     `joints()` -> (n,) the joint angles, `limits` (n, 2) their bounds. Each step solves the
     chained Eq. 10 over the joints that can still move: a joint at a limit that the solution
     would push further is held still and the rest solved again. Then Eqs. 11-13 in joint
-    space, and the clamp: the gripper moves at most alpha, a joint at most `max_joint_step`.
+    space, with the controller's `push` (the length of Algorithm 2's repulsion), and the
+    clamp: the gripper moves at most alpha, a joint at most `max_joint_step`.
     """
 
     dofs = np.array(["joints"])  # what it commands: run() checks the world takes the same
@@ -89,7 +90,11 @@ class ArmController:
             # the point's real velocity: the arm turns the gripper even when the task does not
             J_p = _point_jacobian(gripper_poses[0], p_gripper) @ J_arm_full
             thetadot = blend_avoidance(
-                thetadot, J_p, p_gripper - p_obstacle, object_controller.beta
+                thetadot,
+                J_p,
+                p_gripper - p_obstacle,
+                object_controller.beta,
+                object_controller.push,
             )
             thetadot[self._pushing(thetadot, angles)] = 0.0
 

@@ -68,9 +68,10 @@ def _save(fig, path, dpi=110):
     return path
 
 
-def _halfway(errors, floor):
-    """The first iteration at which rho is halfway from its start down to `floor`."""
-    reached = np.flatnonzero(errors <= 0.5 * (errors[0] + floor))
+def _reached(errors, floor, share):
+    """The first iteration at which rho has made `share` of the drop from its start down to
+    `floor`, or None if it never does."""
+    reached = np.flatnonzero(errors <= errors[0] - share * (errors[0] - floor))
     return int(reached[0]) if len(reached) else None
 
 
@@ -177,6 +178,7 @@ def _fig2(out, quick, results):
     """Fig. 2: snapshots of the rope winding around the cylinder (the first seed), a replay
     page, and its numbers over every seed."""
     from .experiments import cylinder_clearance, cylinder_targets
+    from .experiments.rope import ROPE_RADIUS
     from .viz.scene import save_replay
     from .viz.snapshots import snapshot_strip
 
@@ -203,10 +205,17 @@ def _fig2(out, quick, results):
         f"targets covered at the end; the gripper at least {1000 * clearance:.1f} mm from the "
         f"cylinder in every seed (snapshots and replay: seed {SEEDS[quick][0]})"
     )
+    # The paper: the cylinder is much larger than the rope, so rho stays high. Laid flat on
+    # the cylinder's side, the rope (as long as its chain of nodes, as wide as its capsules)
+    # covers at most this share of it:
+    length = np.linalg.norm(np.diff(history.points[0], axis=0), axis=1).sum()
+    rope_share = length * 2 * ROPE_RADIUS / (2 * np.pi * CYLINDER[2] * CYLINDER[3])
     differs = (
-        f"the rope covers {_median(covered, 1, 100)} % of the cylinder's targets: as in the "
-        f"paper, the cylinder is far larger than the rope, so rho stays high "
-        f"({100 * np.median(end) / np.median(start):.0f} % of its start)"
+        f"the paper's rho stays high because the cylinder is much larger than the rope; ours: the "
+        f"rope (its strip at most {100 * rope_share:.0f} % of the cylinder's side) covers "
+        f"{_median(covered, 1, 100)} % of the targets and rho ends at "
+        f"{100 * np.median(end) / np.median(start):.0f} % of its start (medians over "
+        f"{len(results)} seeds)"
     )
     return [png, replay], shows, differs
 
@@ -225,11 +234,29 @@ def _by_value(values, results, seeds):
     return dict(zip(values, errors, strict=True))
 
 
-def winding_speed(curves):
-    """For Fig. 3: {k: iterations to the halfway mark, one per seed (None: never)}, where the
-    halfway mark is half of the way from a run's start to the lowest median rho of any k."""
+def winding_speed(curves, share):
+    """For Fig. 3: {k: [iteration per seed (None: never)]} at which rho has made `share` of the
+    drop from its start to the lowest median rho of any k: 0.5 for how fast it starts, 0.9 for
+    how fast it converges (the paper's "converged to the minimum error the fastest")."""
     floor = min(np.median(values, axis=0).min() for values in curves.values())
-    return {k: [_halfway(errors, floor) for errors in values] for k, values in curves.items()}
+    return {
+        k: [_reached(errors, floor, share) for errors in values] for k, values in curves.items()
+    }
+
+
+def race(times):
+    """Who wins a race run over seeds: `times` maps a contender to its iterations per seed
+    (None: never got there). Returns (fastest, tied, every, some, never): the fastest by
+    median among those that get there in every seed, those whose seed-to-seed range overlaps
+    the fastest's (a tie), and who gets there in every seed, in some, in none."""
+    every = [k for k, each in times.items() if all(n is not None for n in each)]
+    some = [k for k, each in times.items() if k not in every and any(n is not None for n in each)]
+    never = [k for k, each in times.items() if all(n is None for n in each)]
+    if not every:
+        return None, [], every, some, never
+    fastest = min(every, key=lambda k: np.median(times[k]))
+    tied = [k for k in every if k != fastest and min(times[k]) <= max(times[fastest])]
+    return fastest, tied, every, some, never
 
 
 def _fig3(out, quick, results):
@@ -238,43 +265,44 @@ def _fig3(out, quick, results):
     curves = _by_value(ks, results, seeds)
     png, data = _bands(out, "fig3-rope-winding-k", curves, lambda k: f"k = {k:.0f} /m")
     T = curves[ks[0]].shape[1]
-    speed = winding_speed(curves)
-    every = [k for k in ks if all(n is not None for n in speed[k])]
-    some = [k for k in ks if k not in every and any(n is not None for n in speed[k])]
-    never = [k for k in ks if all(n is None for n in speed[k])]
-    # A seed that never gets there counts as slower than any that does.
-    median = {k: np.median([T if n is None else n for n in speed[k]]) for k in ks}
-    fastest = min(every or ks, key=lambda k: median[k])
     lowest = ks[0]
 
-    def when(k):
-        reached = [n for n in speed[k] if n is not None]
-        if len(reached) < len(seeds):
-            return f"reaches it in {len(reached)} of {len(seeds)} seeds"
-        return f"after {np.median(reached):.0f} iterations (range {min(reached)}-{max(reached)})"
+    def told(share, what):
+        times = winding_speed(curves, share)
+        fastest, tied, _, _, never = race(times)
+        if fastest is None:
+            return f"{what}: no k in every seed within {T} iterations", None, tied, never
+        reached = times[fastest]
+        text = (
+            f"{what}: fastest k = {fastest:g} /m, median {np.median(reached):.0f} iterations "
+            f"(range {min(reached)}-{max(reached)})"
+            + (f", tied within that range with k = {_listed(tied)} /m" if tied else "")
+            + f"; k = {lowest:g} /m gets there in "
+            + f"{sum(n is not None for n in times[lowest])} of {len(seeds)} seeds"
+            + (f"; no seed of k = {_listed(never)} /m within {T} iterations" if never else "")
+        )
+        return text, fastest, tied, never
 
-    finals = {k: curves[k][:, -1] for k in (lowest, fastest, ks[-1])}
+    converged, fastest, tied, never = told(0.9, "to 90 % of it (converged)")
+    early, _, _, _ = told(0.5, "to half of it (early)")
+    finals = {k: curves[k][:, -1] for k in (lowest, fastest or lowest, ks[-1])}
     shows = (
-        f"over {len(seeds)} seeds, iterations until rho is halfway from its start to the lowest "
-        f"median rho: fastest k = {fastest:g} /m {when(fastest)}; k = {lowest:g} /m "
-        f"{when(lowest)}; k reaching it in every seed: {_listed(every)}; in some: "
-        f"{_listed(some)}; in none within {T} iterations: {_listed(never)}. Final rho, "
-        f"median (range): "
-        + ", ".join(f"k = {k:g}: {_median(finals[k])} m" for k in sorted(finals))
+        f"over {len(seeds)} seeds, iterations until rho has made a share of its drop from its "
+        f"start to the lowest median rho of any k: {converged}; {early}. Final rho, median "
+        f"(range): " + ", ".join(f"k = {k:g}: {_median(finals[k])} m" for k in sorted(finals))
     )
-    if fastest == lowest:
-        verdict = f"as in the paper, the lowest k ({lowest:g} /m, 0.2 per unit) is fastest"
+    if fastest == lowest or lowest in tied:
+        verdict = f"as in the paper, the lowest k ({lowest:g} /m, 0.2 per unit) converges fastest"
+    elif fastest is None:
+        verdict = "the paper's lowest k converged fastest; ours: no k converges in every seed"
     else:
         verdict = (
-            f"the paper's lowest k (0.2 per unit, {lowest:g} /m) converged fastest; ours is "
-            f"not the fastest: k = {fastest:g} /m reaches the halfway mark first (median "
-            f"{median[fastest]:.0f} iterations against {median[lowest]:.0f})"
+            f"the paper's lowest k (0.2 per unit, {lowest:g} /m) converged fastest; ours is not "
+            f"the fastest: k = {fastest:g} /m converges first"
+            + (f" (tied with {_listed(tied)} /m)" if tied else "")
         )
-    slow = [f"k = {_listed(never)} /m reach the halfway mark in no seed"] if never else []
-    slow += [f"k = {_listed(some)} /m in some seeds only"] if some else []
-    differs = f"{verdict}; high k winds slowly, as in the paper: " + (
-        ", ".join(slow) or f"every k reaches the halfway mark within {T} iterations"
-    )
+    slow = f"; no seed of k = {_listed(never)} /m converges within {T} iterations" if never else ""
+    differs = verdict + slow
     return [png, data], shows, differs
 
 
@@ -299,9 +327,10 @@ def _fig4(out, quick, results):
     worst = max(((s, curves[s][:, -1].max()) for s in sigmas), key=lambda pair: pair[1])
     differs = (
         f"the paper's method 'degraded gracefully with increasing noise'; ours: the median final "
-        f"rho goes from {low:.1f} m without noise to {high:.1f} m at {1000 * sigmas[-1]:.0f} mm "
-        f"({100 * (high / low - 1):+.0f} %); the worst single run ends at {worst[1]:.1f} m, at "
-        f"{1000 * worst[0]:.0f} mm (a seed that sticks: the medians are over seeds for this)"
+        f"rho goes from {_median(curves[sigmas[0]][:, -1])} m without noise to "
+        f"{_median(curves[sigmas[-1]][:, -1])} m at {1000 * sigmas[-1]:.0f} mm "
+        f"({100 * (high / low - 1):+.0f} % in the median); the worst single run ends at "
+        f"{worst[1]:.1f} m, at {1000 * worst[0]:.0f} mm"
     )
     return [png, data], shows, differs
 
@@ -315,17 +344,19 @@ def _uncovered_far(history, covered=0.03):
     from scipy.spatial import cKDTree
 
     from .experiments import table_targets
+    from .experiments.cloth import TABLE_HALF
 
     targets = table_targets()
     distance, _ = cKDTree(history.points[-1]).query(targets)
     uncovered = targets[distance > covered]
-    return float(np.mean(uncovered[:, 1] > 0.1)) if len(uncovered) else 0.0
+    return float(np.mean(uncovered[:, 1] > TABLE_HALF / 2)) if len(uncovered) else 0.0
 
 
 def _fig5(out, quick, results):
     """Fig. 5: snapshots of the cloth spreading across the table (the first seed), with lines
     from table points to their closest cloth points, a replay page, and numbers over seeds."""
     from .experiments import table_clearance, table_targets
+    from .experiments.cloth import TABLE_HALF
     from .viz.scene import save_replay
     from .viz.snapshots import coverage_lines, snapshot_strip
 
@@ -347,21 +378,25 @@ def _fig5(out, quick, results):
     )
     start = [h.coverage[0] for h in results]
     end = [h.coverage[-1] for h in results]
-    turned = np.degrees(np.abs(history.commands[:, :, 3:]).sum(axis=0).max())
+    # How far each gripper turned: the sum of its steps' rotation angles (|w| of each twist).
+    turned = np.degrees(np.linalg.norm(history.commands[:, :, 3:], axis=2).sum(axis=0))
     far = [_uncovered_far(h) for h in results]
+    grippers_far = all(np.all(h.gripper_poses[-1, :, 1, 3] > TABLE_HALF / 2) for h in results)
     shows = (
         f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, median (range) over "
         f"{len(results)} seeds: {_median(start, 0, 100)} % of the table covered at the start, "
         f"{_median(end, 0, 100)} % at the end (rho {_median([h.errors[0] for h in results], 0)}"
         f" -> {_median([h.errors[-1] for h in results], 0)} m); the grippers stay at least "
         f"{1000 * min(table_clearance(h).min() for h in results):.1f} mm from the table; each "
-        f"gripper pinches 2 x 2 nodes and turns, the one that turns more by {turned:.0f} degrees "
-        f"in all (seed {SEEDS[quick][0]})"
+        f"gripper pinches 2 x 2 nodes and turns through "
+        + " and ".join(f"{angle:.0f}" for angle in turned)
+        + f" degrees in all (the sum of its steps' rotation angles, seed {SEEDS[quick][0]})"
     )
     differs = (
         f"the paper's cloth covered the table at low noise; ours, at the paper's k = 14 /m and "
         f"no noise, covers {_median(end, 0, 100)} % of it; of the targets left uncovered, "
-        f"{_median(far, 0, 100)} % lie in the table's far quarter, where the grippers are"
+        f"{_median(far, 0, 100)} % lie in the table's far quarter (y > {TABLE_HALF / 2} m)"
+        + (", where both grippers end in every seed" if grippers_far else "")
     )
     return [png, data, replay], shows, differs
 
@@ -398,11 +433,14 @@ def _fig7(out, quick, results):
         + ", ".join(f"{1000 * s:.0f} mm: {diverged[s]}" for s in sigmas)
     )
     high = sigmas[-1]
+    medians = [np.median(coverage[s][:, -1]) for s in sigmas]
+    falling = bool(np.all(np.diff(medians) <= 0))
     differs = (
         f"the paper's cloth diverged at high noise; ours diverged (ended with rho above its "
-        f"start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; more noise "
-        f"covers less: median {np.median(coverage[sigmas[0]][:, -1]):.0f} % without noise, "
-        f"{np.median(coverage[high][:, -1]):.0f} % at {1000 * high:.0f} mm"
+        f"start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; the median "
+        f"final coverage {'falls' if falling else 'does not fall steadily'} with noise, from "
+        f"{_median(coverage[sigmas[0]][:, -1], 0)} % without it to "
+        f"{_median(coverage[high][:, -1], 0)} % at {1000 * high:.0f} mm"
     )
     return [png, data], shows, differs
 
@@ -413,11 +451,12 @@ USER_AND_ROBOT = ["0.5", "0.5", "tab:blue", "tab:blue"]  # grey user grippers, b
 
 
 def _pauses(history, users=2, shortest=5):
-    """The last iteration of each pause of the user (its commands zero for a while)."""
-    still = np.all(history.commands[:, :users] == 0, axis=(1, 2))
-    ends = np.flatnonzero(still[:-1] & ~still[1:])
-    ends = np.append(ends, len(still) - 1) if still[-1] else ends
-    return [int(e) for e in ends if still[max(e - shortest, 0) : e + 1].all()]
+    """(first, last) iteration of each pause of the user: its commands zero for at least
+    `shortest` iterations."""
+    still = np.r_[False, np.all(history.commands[:, :users] == 0, axis=(1, 2)), False]
+    starts = np.flatnonzero(~still[:-1] & still[1:])
+    ends = np.flatnonzero(still[:-1] & ~still[1:]) - 1
+    return [(int(a), int(b)) for a, b in zip(starts, ends, strict=True) if b - a + 1 >= shortest]
 
 
 def _symmetry(history):
@@ -437,7 +476,8 @@ def _fig6(out, quick, results):
     (history,) = results
     n = round(np.sqrt(history.points.shape[1]))
     task = _symmetry(history)
-    pauses = _pauses(history)
+    spans = _pauses(history)
+    pauses = [end for _, end in spans]
     frames = [0, pauses[0] // 2, *pauses, len(history) - 1]
 
     fig = snapshot_strip(
@@ -463,12 +503,14 @@ def _fig6(out, quick, results):
         + ", ".join(f"{gap:.0f}" for gap in gaps)
         + " mm a pair)"
     )
+    change = [history.errors[end] - history.errors[start] for start, end in spans]
     differs = (
-        "the paper shows the error low when the user pauses before each re-grasp; ours at the "
-        "ends of the pauses is a mean gap of "
-        + ", ".join(f"{gap:.0f}" for gap in gaps)
-        + f" mm a pair, the largest at pause {int(np.argmax(gaps)) + 1} of {len(gaps)}; "
-        f"translation only, each gripper on one node (`collaborative_cloth` says why)"
+        f"the paper reports the error low once the user has aligned the grippers for the first "
+        f"re-grasp (its frame 5); ours at the end of that pause is {gaps[0]:.0f} mm a pair "
+        f"(rho {history.errors[pauses[0]]:.2f} m, against {history.errors.max():.2f} m at "
+        f"most); over each pause rho changes by "
+        + ", ".join(f"{delta:+.2f}" for delta in change)
+        + " m (negative: the robot caught up); translation only (`collaborative_cloth` says why)"
     )
     return [png, data, replay], shows, differs
 
@@ -488,6 +530,32 @@ def _most_stretched_side(history, size=0.5):
     user = rest[[i[pair], j[pair]], 0] < 0
     return (
         "the user's side" if user.all() else "the robot's side" if not user.any() else "both sides"
+    )
+
+
+def _fig8_differs(runs, n, size=0.5):
+    """Section V.D's two claims against our runs: symmetry re-established, stretching held."""
+    import inspect
+
+    from .experiments import collaborative_cloth, symmetry_recovery
+
+    rho = runs[True].errors
+    pairs = len(_symmetry(runs[True]).match)
+    ratio, undone, verdict = symmetry_recovery(rho)
+    verdict += f" ({100 * undone:.0f} % of the rise undone by the end)"
+    lam = inspect.signature(collaborative_cloth).parameters["lam"].default
+    allowed = lam / (size / (n - 1))  # the strain lambda allows between neighbouring nodes
+    strain = runs[True].stretch.max()
+    return (
+        f"the paper says symmetry preservation is re-established once the user's gripper comes "
+        f"back; ours: rho {rho[0]:.2f} m at the start ({1000 * rho[0] / pairs:.1f} mm a pair), "
+        f"{rho.max():.2f} m at its peak, {rho[-1]:.2f} m at the end ({1000 * rho[-1] / pairs:.1f} "
+        f"mm a pair, {ratio:.1f} times the start; without the correction it ends at "
+        f"{runs[False].errors[-1]:.2f} m): {verdict}. The correction keeps the largest strain to "
+        f"{100 * strain:.0f} % (without it {100 * runs[False].stretch.max():.0f} %), "
+        f"{strain / allowed:.1f} times what lambda allows between neighbouring nodes "
+        f"({100 * allowed:.0f} %); at its most, the most stretched pair is on "
+        f"{_most_stretched_side(runs[True], size)}"
     )
 
 
@@ -541,18 +609,7 @@ def _fig8(out, quick, results):
         f"rho {rho[0]:.2f} m at the start, {rho[pulled]:.2f} m at the farthest pull (peak "
         f"{rho.max():.2f} m), {rho[-1]:.2f} m at the end"
     )
-    ratio = rho[-1] / rho[0]
-    restored = ratio <= 2.0
-    side = _most_stretched_side(history)
-    differs = (
-        f"the paper says symmetry preservation is re-established once the user's gripper comes "
-        f"back; ours ends at rho {rho[-1]:.2f} m, {ratio:.1f} times its start of {rho[0]:.2f} m "
-        f"(after a peak of {rho.max():.2f} m): "
-        + ("re-established (within twice its start)" if restored else "not re-established")
-        + f"; the correction keeps the largest strain to {100 * runs[True].stretch.max():.0f} % "
-        f"(without it {100 * runs[False].stretch.max():.0f} %), which is still far above "
-        f"lambda / D; at its most, the most stretched pair is on {side}"
-    )
+    differs = _fig8_differs(runs, n)
     return [png, strain, data, replay], shows, differs
 
 
@@ -571,7 +628,7 @@ Our choices (the reasons are in the experiments' docstrings and in `book/notes.m
   within 3 cm, not 1 cm. Each spreading gripper pinches the 2 x 2 nodes of its corner, so that
   rotation (scaled by 50, as in Section V.B) takes part. Folding and stretching use a 14 x 14
   cloth held in the air, stiffer and lighter than the spreading one (the softer one sags past
-  lambda), and translation only, each gripper on one node (`collaborative_cloth` says why).
+  lambda), and translation only (`collaborative_cloth` measures why).
 - Each curve is the median and range over several seeds (the paper shows one run each): the
   seed draws the sensor noise and where the object is first laid (within a few mm).
 - The user of Figs. 6 and 8 is a script (`experiments.ScriptedUser`), not a person; chapter 8
@@ -620,10 +677,10 @@ def _ext1(out, quick, results):
             ax.fill_between(np.arange(len(middle)), low, high, color=color, alpha=0.2, lw=0)
             arrays[f"{task}_{key}_errors"] = values
             arrays[f"{task}_{key}_k"] = np.stack([h.k for h in group])
-            final = values[:, -1]
-            coverage = np.median([h.coverage[-1] for h in group])
-            k_used = np.median([h.k.mean() for h in group])
-            rows.append((task, key, np.median(final), np.ptp(final), k_used, coverage))
+            coverage = np.array([h.coverage[-1] for h in group])  # NaN for the rope
+            arrays[f"{task}_{key}_coverage"] = coverage
+            k_used = np.array([h.k.mean() for h in group])
+            rows.append((task, key, values[:, -1], k_used, coverage))
         ax.set(xlabel="iteration", ylabel="rho (m)", title=f"{task}: fixed k (dashed), tuned")
         ax.legend(fontsize=7, ncol=2)
     fig.suptitle(f"median and range over {len(seeds)} seeds", fontsize=9)
@@ -636,26 +693,32 @@ def _ext1(out, quick, results):
         file.write(
             "task,k,final_rho_median_m,final_rho_range_m,median_mean_k_used,final_coverage_median\n"
         )
-        for task, key, median, spread, k_used, coverage in rows:
-            file.write(f"{task},{key},{median:.2f},{spread:.2f},{k_used:.2f},{coverage:.3f}\n")
+        for task, key, final, k_used, coverage in rows:
+            file.write(
+                f"{task},{key},{np.median(final):.2f},{np.ptp(final):.2f},"
+                f"{np.median(k_used):.2f},{np.median(coverage):.3f}\n"
+            )
 
     def best(task, tuned):
         pool = [r for r in rows if r[0] == task and isinstance(r[1], str) == tuned]
-        return min(pool, key=lambda r: r[2])
+        return min(pool, key=lambda r: np.median(r[2]))
 
     parts = []
     for task in methods:
         fixed, tuned = best(task, False), best(task, True)
         parts.append(
-            f"{task}: best fixed k = {fixed[1]:g} /m ends at a median rho of {fixed[2]:.1f} m, "
-            f"the best tuner ({tuned[1]}, median k {tuned[4]:.1f}) at {tuned[2]:.1f} m"
+            f"{task}: best fixed k = {fixed[1]:g} /m ends at rho {_median(fixed[2])} m, the best "
+            f"tuner ({tuned[1]}, k {_median(tuned[3])} on average) at {_median(tuned[2])} m"
         )
-    shows = f"over {len(seeds)} seeds: " + "; ".join(parts) + " (all rows in the csv)"
+    shows = (
+        f"median (range) over {len(seeds)} seeds: " + "; ".join(parts) + " (all rows in the csv)"
+    )
     cloth = {r[1]: r for r in rows if r[0] == "cloth"}
     fixed = best("cloth", False)
     differs = (
-        f"not in the paper; on the cloth the best fixed k is {fixed[1]:g} /m (median coverage "
-        f"{100 * fixed[5]:.0f} %), against {100 * cloth[14.0][5]:.0f} % at the paper's 14 /m"
+        f"not in the paper; on the cloth the best fixed k is {fixed[1]:g} /m (final coverage "
+        f"{_median(fixed[4], 0, 100)} %), against {_median(cloth[14.0][4], 0, 100)} % at the "
+        f"paper's 14 /m"
     )
     return [png, data, table], shows, differs
 

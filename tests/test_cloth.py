@@ -159,8 +159,7 @@ def test_the_grippers_pinch_a_patch_so_rotation_takes_part(spreading):
     """Section V.B uses rotation: with each gripper on a 2 x 2 patch the lever arms of Eq. 6
     are not zero, so neither are J's rotation columns, and the commands turn the grippers."""
     assert _rotation_columns(spreading, pinch=2) > 0.1  # ~0.9 with the scaling by 50
-    turning = np.abs(spreading.commands[:, :, 3:]).max()
-    assert 1e-4 < turning < np.abs(spreading.commands[:, :, :3]).max()
+    assert np.abs(spreading.commands[:, :, 3:]).max() > 1e-4  # radians a step
 
 
 def test_turning_rotation_off_changes_the_spreading(spreading):

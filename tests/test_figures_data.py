@@ -8,8 +8,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dimrig.figures import winding_speed
-
 FIGURES = Path(__file__).resolve().parents[1] / "figures"
 
 
@@ -26,26 +24,46 @@ def _medians(row, unit):
     return {int(level): float(median) for level, median in found}
 
 
-def test_fig3_names_the_k_that_its_data_says_is_fastest():
+def test_fig3_names_the_k_that_its_data_says_converges_fastest():
+    """Converged: 90 % of the way from a run's start to the lowest median rho of any k; the
+    fastest is the k with the lowest median over the seeds, among those that converge in
+    every seed (computed here without the library's helpers)."""
     row = _row("fig3")
     with np.load(FIGURES / "fig3-rope-winding-k.npz") as data:
-        curves = dict(zip(data["values"].tolist(), data["errors"], strict=True))
-    assert min(len(values) for values in curves.values()) >= 5  # seeds behind every curve
-    speed = winding_speed(curves)
-    T = next(iter(curves.values())).shape[1]
-    every = [k for k in curves if all(n is not None for n in speed[k])]
-    fastest = min(every, key=lambda k: np.median([T if n is None else n for n in speed[k]]))
-    assert f"fastest k = {fastest:g} /m" in row
+        ks, errors = data["values"], data["errors"]  # (K,), (K, seeds, T)
+    assert errors.shape[1] >= 5  # seeds behind every curve
+    floor = np.median(errors, axis=1).min()
+    mark = errors[:, :, :1] - 0.9 * (errors[:, :, :1] - floor)
+    below = errors <= mark
+    first = np.where(below.any(axis=2), below.argmax(axis=2), -1)  # (K, seeds), -1: never
+    converging = np.all(first >= 0, axis=1)
+    fastest = ks[converging][np.argmin(np.median(first[converging], axis=1))]
+    assert f"converged): fastest k = {fastest:g} /m" in row
 
 
 def test_fig4_and_fig7_state_their_data_s_medians():
-    for name, file, key, unit, scale in (
-        ("fig4", "fig4-rope-winding-noise.npz", "errors", "m", 1.0),
-        ("fig7", "fig7-cloth-spreading-noise.npz", "extra", "%", 1.0),
+    for name, file, key, unit, digits in (
+        ("fig4", "fig4-rope-winding-noise.npz", "errors", "m", 1),
+        ("fig7", "fig7-cloth-spreading-noise.npz", "extra", "%", 0),
     ):
         stated = _medians(_row(name), unit)
         with np.load(FIGURES / file) as data:
             assert data[key].shape[1] >= 5, name  # seeds behind every curve
             for sigma, values in zip(data["values"], data[key], strict=True):
-                median = np.median(scale * values[:, -1])
-                assert stated[round(1000 * sigma)] == pytest.approx(median, abs=0.51), name
+                median = np.median(values[:, -1])
+                assert stated[round(1000 * sigma)] == round(median, digits), name
+
+
+def test_ext1_states_the_cloth_coverage_its_data_holds():
+    differs = next(
+        line
+        for line in (FIGURES / "README.md").read_text().splitlines()
+        if line.startswith("- **ext1**")
+    )
+    best, coverage = re.search(
+        r"best fixed k is ([\d.]+) /m \(final coverage (\d+) ", differs
+    ).groups()
+    with np.load(FIGURES / "ext1-k-tuning.npz") as data:
+        covered = data[f"cloth_{float(best)}_coverage"]
+    assert len(covered) >= 5
+    assert int(coverage) == round(100 * np.median(covered))

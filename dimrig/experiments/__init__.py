@@ -10,6 +10,7 @@ from .cloth import (
     regrasp,
     stretching_compensation,
     stretching_plan,
+    symmetry_recovery,
     table_clearance,
     table_targets,
 )
@@ -35,6 +36,7 @@ __all__ = [
     "rope_winding",
     "stretching_compensation",
     "stretching_plan",
+    "symmetry_recovery",
     "table_clearance",
     "table_targets",
     "winding_targets",

@@ -74,8 +74,10 @@ def cloth_spreading(
 
     The paper's parameters in metres: k 0.7 -> 14 /m, lambda 0.1 -> 0.005 m. Its beta,
     100 -> 2000 /m, stops a gripper 0.35 mm from the table, and with steps of 2 mm
-    (alpha * beta = 4) we measured the grippers oscillating and stepping through the table
-    top; 400 /m with alpha = 2 mm keeps alpha * beta < 1 (chapter 6). A target is covered when
+    (alpha * beta = 4) the grippers oscillate: with `beta=2000.0` we measured their heights
+    turning back 345 times in 400 iterations (71 at 400 /m) and a gripper coming within
+    0.05 mm of the table top (1.7 mm at 400 /m). 400 /m with alpha = 2 mm keeps
+    alpha * beta < 1 (chapter 6). A target is covered when
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
     with 1 cm). 400 iterations, 120 when `quick`, 40 in test mode. `jitter` (metres) moves
     where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
@@ -229,13 +231,16 @@ def collaborative_cloth(
     the floor, far below: at beta = 200 /m its gamma is e^-160. No avoidance between grippers
     (the paper's hand-off needs them to meet). Close the world when done (`with world:`).
 
-    Translation only, a departure from Section V.C (which used rotation, unscaled): each
-    gripper holds its corner node alone (`pinch=1`), so its rotation columns are zero and the
-    controller is told so (`rotation=False`). We tried the paper's way, each gripper pinching
-    the 2 x 2 nodes of its corner with rotation on (`pinch=2, rotation=True`): hanging from
-    those patches pybullet's cloth comes apart when the user pulls (Section V.D's largest
-    strain passes 4, with or without Algorithm 1, against 1.2 without it here), and the folding
-    run's rho peaks at about 15 m against 2 m. Both options stay, to measure that.
+    Translation only, a departure from Section V.C (which used rotation, unscaled). Each
+    gripper starts on its corner node alone (`pinch=1`), where its rotation columns are zero;
+    after the re-grasps of `folding_plan` it holds two or four nodes, and they are not. We
+    measured the paper's way, `collaborative_folding(rotation=True)`: the same run until the
+    first re-grasp, then rho at the ends of the user's next two pauses is 7.6 and 15.3 m,
+    against 1.4 and 2.0 m translating. (Stretching, with no re-grasp, is the same either
+    way.) Grippers that pinch 2 x 2 nodes from the start (`pinch=2`), as the spreading ones
+    do, make pybullet's hanging cloth come apart when the user pulls: Section V.D's largest
+    strain passes 4, with or without rotation and with or without Algorithm 1 (1.2 on one
+    node without Algorithm 1). Both options stay, to measure that.
 
     The cloth is stiffer and lighter than the spreading one (springs 100, not 40; 0.1 kg,
     not 0.2): hung from its corners, the default cloth sags by 19 % strain, far past
@@ -332,6 +337,30 @@ def collaborative_folding(*, user=None, iterations=None, seed=0, quick=False, n=
     world, task, controller = collaborative_cloth(n, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user)
+
+
+def symmetry_recovery(errors):
+    """Section V.D's "the symmetry preservation is re-established", measured on a run's rho:
+    (end / start, the share of the rise to its peak undone by the end, a verdict). We call it
+    re-established when rho ends within twice its start, mostly re-established when at least
+    90 % of the rise is undone but not that, and not re-established otherwise.
+
+    >>> symmetry_recovery([0.1, 2.0, 0.15])[2]
+    're-established'
+    """
+    errors = _checks.finite_array(errors, "errors")
+    if errors.ndim != 1 or len(errors) < 2 or errors[0] <= 0:
+        raise ValueError("errors must be a run's rho, at least two values, starting above 0")
+    ratio = errors[-1] / errors[0]
+    rise = errors.max() - errors[0]
+    undone = (errors.max() - errors[-1]) / rise if rise > 0 else 1.0
+    if ratio <= 2.0:
+        verdict = "re-established"
+    elif undone >= 0.9:
+        verdict = "mostly re-established"
+    else:
+        verdict = "not re-established"
+    return float(ratio), float(undone), verdict
 
 
 def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
