@@ -97,6 +97,7 @@ def measure(name, P, case, repeats, literal_repeats, rng):
             closest,
             rotation,
             params["rotation_scale"],
+            push="speed",  # the controller's default, so that the two compute the same thing
         )
 
     fast_time = median_seconds(fast, repeats)

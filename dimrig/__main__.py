@@ -2,9 +2,9 @@
 
 import sys
 
-from . import figures
+from .figures.cli import main as figures
 
-COMMANDS = {"figures": figures.main}
+COMMANDS = {"figures": figures}
 
 
 def main(argv=None):

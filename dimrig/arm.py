@@ -12,8 +12,8 @@ import numpy as np
 from . import _checks
 from .avoidance import blend_avoidance
 from .controller import Controller
-from .jacobian import _point_jacobian, geodesic_distances
-from .solve import _apply_pseudo_inverse
+from .jacobian import geodesic_distances, point_jacobian_unchecked
+from .solve import apply_pseudo_inverse
 
 
 class ArmController:
@@ -78,8 +78,12 @@ class ArmController:
         moving = object_controller.moving
         J_arm_full = np.asarray(self.arm_jacobian(), dtype=float)
         J_arm = J_arm_full[moving]
-        J = object_controller._jacobian(points, gripper_poses)[:, moving] @ J_arm
-        correction = object_controller.stretch_limits(points) if object_controller.correction else 0
+        J = object_controller.jacobian_unchecked(points, gripper_poses)[:, moving] @ J_arm
+        correction = (
+            object_controller.stretch_limits.correction(points)
+            if object_controller.correction
+            else 0
+        )
         target = (desired + correction).ravel()
         angles = np.asarray(self.joints(), dtype=float)
         thetadot = self._within_limits(J, target, angles)
@@ -88,7 +92,7 @@ class ArmController:
         if pair is not None:
             p_gripper, p_obstacle = np.asarray(pair[0], float), np.asarray(pair[1], float)
             # the point's real velocity: the arm turns the gripper even when the task does not
-            J_p = _point_jacobian(gripper_poses[0], p_gripper) @ J_arm_full
+            J_p = point_jacobian_unchecked(gripper_poses[0], p_gripper) @ J_arm_full
             thetadot = blend_avoidance(
                 thetadot,
                 J_p,
@@ -115,7 +119,7 @@ class ArmController:
         thetadot = np.zeros(len(angles))
         for _ in range(len(angles)):
             thetadot[:] = 0.0
-            thetadot[free] = _apply_pseudo_inverse(J[:, free], target)
+            thetadot[free] = apply_pseudo_inverse(J[:, free], target)
             pushing = free & self._pushing(thetadot, angles)
             if not pushing.any():
                 break

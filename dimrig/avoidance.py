@@ -3,8 +3,8 @@
 import numpy as np
 
 from . import _checks
-from .jacobian import _point_jacobian
-from .solve import _apply_pseudo_inverse
+from .jacobian import point_jacobian_unchecked
+from .solve import apply_pseudo_inverse
 
 PUSHES = ("speed", "unit")
 
@@ -49,13 +49,15 @@ def avoid_obstacle(qdot_g, gripper_pose, p_gripper, p_obstacle, beta, *, dofs=No
     dofs = _checks.dofs(dofs)
     push = _checks.choice(push, "push", PUSHES)
     blended = np.zeros(6)
-    blended[dofs] = _avoid_obstacle(qdot_g[dofs], T, p_gripper, p_obstacle, beta, dofs, push)
+    blended[dofs] = avoid_obstacle_unchecked(
+        qdot_g[dofs], T, p_gripper, p_obstacle, beta, dofs, push
+    )
     return blended
 
 
-def _avoid_obstacle(qdot_g, T, p_gripper, p_obstacle, beta, dofs, push="speed"):
+def avoid_obstacle_unchecked(qdot_g, T, p_gripper, p_obstacle, beta, dofs, push="speed"):
     """Eqs. 11-13 on the `dofs` components of one gripper's twist, for checked arguments."""
-    J_p = _point_jacobian(T, p_gripper)[:, dofs]
+    J_p = point_jacobian_unchecked(T, p_gripper)[:, dofs]
     return blend_avoidance(qdot_g, J_p, p_gripper - p_obstacle, beta, push)
 
 
@@ -68,6 +70,6 @@ def blend_avoidance(qdot_g, J_p, away, beta, push="speed"):
     length = 1.0 if push == "unit" else np.linalg.norm(J_p @ qdot_g)
     xdot = away * (length / distance) if distance > 0 else np.zeros(3)
     # Eq. 11 rearranged: J+ x + (I - J+ J) q = q + J+ (x - J q), one solve instead of two.
-    avoiding = qdot_g + _apply_pseudo_inverse(J_p, xdot - J_p @ qdot_g)
+    avoiding = qdot_g + apply_pseudo_inverse(J_p, xdot - J_p @ qdot_g)
     gamma = np.exp(-beta * distance)
     return gamma * avoiding + (1.0 - gamma) * qdot_g

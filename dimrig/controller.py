@@ -3,9 +3,9 @@
 import numpy as np
 
 from . import _checks
-from .avoidance import PUSHES, _avoid_obstacle
-from .jacobian import _jacobian, _rigidity, closest_grasped, geodesic_distances
-from .solve import _apply_pseudo_inverse, _clamp_step
+from .avoidance import PUSHES, avoid_obstacle_unchecked
+from .jacobian import closest_grasped, geodesic_distances, jacobian_unchecked, rigidity_unchecked
+from .solve import apply_pseudo_inverse, clamp_step_unchecked
 from .stretching import StretchLimits
 
 
@@ -87,7 +87,7 @@ class Controller:
     def grasped(self, grasped):
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
         # w and c(i, g) depend only on D, k and the grasp: computed once, used every step.
-        self.weights = _rigidity(self.D, self._grasped, self._k)
+        self.weights = rigidity_unchecked(self.D, self._grasped, self._k)
         self.lever_points = (
             closest_grasped(self.D, self._grasped) if self.lever == "grasp" else None
         )
@@ -100,7 +100,7 @@ class Controller:
     @k.setter
     def k(self, k):
         self._k = _checks.nonnegative(k, "k")
-        self.weights = _rigidity(self.D, self._grasped, self._k)
+        self.weights = rigidity_unchecked(self.D, self._grasped, self._k)
 
     @property
     def n_grippers(self):
@@ -109,7 +109,7 @@ class Controller:
     def jacobian(self, points, gripper_poses):
         """J~(q) of Eqs. 5-8 for this controller's D, grasp, k and options: (3P, 6G)."""
         points, gripper_poses = self._check_state(points, gripper_poses)
-        return self._jacobian(points, gripper_poses)
+        return self.jacobian_unchecked(points, gripper_poses)
 
     def step(self, points, gripper_poses, desired, closest=None):
         """One pass of Algorithm 3, lines 7-18: the (G, 6) twists to apply this iteration.
@@ -125,17 +125,17 @@ class Controller:
         desired = _checks.finite_array(desired, "desired", points.shape)
         closest = self._check_closest(closest)
 
-        J = self._jacobian(points, gripper_poses)
-        correction = self.stretch_limits(points) if self.correction else 0.0
+        J = self.jacobian_unchecked(points, gripper_poses)
+        correction = self.stretch_limits.correction(points) if self.correction else 0.0
         if len(self.moving) < 6:
             J = J[:, (6 * np.arange(self.n_grippers)[:, None] + self.moving).ravel()]
-        solved = _apply_pseudo_inverse(J, (desired + correction).ravel())
+        solved = apply_pseudo_inverse(J, (desired + correction).ravel())
         qdot = solved.reshape(self.n_grippers, len(self.moving))
 
         for g, pair in enumerate(closest):
             if pair is not None:
                 p_gripper, p_obstacle = pair
-                qdot[g] = _avoid_obstacle(
+                qdot[g] = avoid_obstacle_unchecked(
                     qdot[g],
                     gripper_poses[g],
                     p_gripper,
@@ -146,11 +146,12 @@ class Controller:
                 )
 
         twists = np.zeros((self.n_grippers, 6))
-        twists[:, self.moving] = _clamp_step(qdot, self.alpha)
+        twists[:, self.moving] = clamp_step_unchecked(qdot, self.alpha)
         return twists
 
-    def _jacobian(self, points, gripper_poses):
-        return _jacobian(
+    def jacobian_unchecked(self, points, gripper_poses):
+        """`jacobian` for points and poses already checked (the arm's controller, per step)."""
+        return jacobian_unchecked(
             points,
             gripper_poses,
             self.weights,

@@ -66,10 +66,10 @@ def rigidity(D, grasped, k):
     D = _checks.distance_matrix(D)
     grasped = _checks.grasp_sets(grasped, len(D))
     k = _checks.nonnegative(k, "k")
-    return _rigidity(D, grasped, k)
+    return rigidity_unchecked(D, grasped, k)
 
 
-def _rigidity(D, grasped, k):
+def rigidity_unchecked(D, grasped, k):
     return np.exp(-k * grasp_distances(D, grasped))
 
 
@@ -124,8 +124,13 @@ def jacobian(
     lever = _checks.lever(lever)
     rotation = _checks.flag(rotation, "rotation")
     lever_points = closest_grasped(D, grasped) if lever == "grasp" else None
-    return _jacobian(
-        points, gripper_poses, _rigidity(D, grasped, k), lever_points, rotation, rotation_scale
+    return jacobian_unchecked(
+        points,
+        gripper_poses,
+        rigidity_unchecked(D, grasped, k),
+        lever_points,
+        rotation,
+        rotation_scale,
     )
 
 
@@ -133,7 +138,7 @@ def jacobian(
 _UNIT_SKEWS = np.stack([skew(unit) for unit in np.eye(3)])
 
 
-def _jacobian(points, gripper_poses, w, lever_points, rotation, rotation_scale):
+def jacobian_unchecked(points, gripper_poses, w, lever_points, rotation, rotation_scale):
     """Eqs. 5-8 for checked arguments; `lever_points` is c(i, g) (P, G) or None for p_i."""
     P, G = w.shape
     J = np.zeros((P, 3, G, 6))
@@ -162,10 +167,10 @@ def point_jacobian(gripper_pose, point):
     """
     T = _checks.pose(gripper_pose)
     point = _checks.finite_array(point, "point", (3,))
-    return _point_jacobian(T, point)
+    return point_jacobian_unchecked(T, point)
 
 
-def _point_jacobian(T, point):
+def point_jacobian_unchecked(T, point):
     J = np.empty((3, 6))
     J[:, :3] = np.eye(3)
     J[:, 3:] = -skew(point - T[:3, 3]) @ T[:3, :3]  # column n: R[:, n] x (p - t)

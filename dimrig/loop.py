@@ -5,7 +5,20 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import _checks
-from .tuning import Step
+
+
+@dataclass
+class Step:
+    """What one iteration did, as a tuner is told it (`run(..., tuner=)`): the sensed points
+    before and after the command, the gripper poses before it, the (G, 6) twists sent, and
+    rho before and after."""
+
+    points_before: np.ndarray
+    gripper_poses: np.ndarray
+    twists: np.ndarray
+    points_after: np.ndarray
+    error_before: float
+    error_after: float
 
 
 @dataclass
@@ -31,10 +44,6 @@ class History:
     def __len__(self):
         return len(self.errors)
 
-    def save(self, path):
-        """Write the arrays to one .npz file."""
-        np.savez_compressed(path, **{f.name: getattr(self, f.name) for f in fields(self)})
-
     @classmethod
     def concatenate(cls, histories):
         """One History of several runs, one after another."""
@@ -44,11 +53,6 @@ class History:
         return cls(
             **{f.name: np.concatenate([getattr(h, f.name) for h in histories]) for f in fields(cls)}
         )
-
-    @classmethod
-    def load(cls, path):
-        with np.load(path) as data:
-            return cls(**{f.name: data[f.name] for f in fields(cls)})
 
 
 def run(world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner=None):

@@ -10,10 +10,11 @@ the library, so that agreement means something.
 import numpy as np
 
 
-def local_rigidity_jacobian(
+def jacobian(
     points, gripper_poses, grasped, D, k, rotation=True, rotation_scale=1.0, lever="grasp"
 ):
-    """Algorithm 3 line 7, Eqs. 3-8, one (point, gripper) block at a time."""
+    """LocalRigidityJacobian, Algorithm 3 line 7 (Eqs. 3-8), one (point, gripper) block at a
+    time: `dimrig.jacobian`."""
     P, G = len(points), len(grasped)
     J = np.zeros((3 * P, 6 * G))
     for i in range(P):
@@ -36,7 +37,8 @@ def local_rigidity_jacobian(
 
 
 def euclidean_distance_matrix(points):
-    """Algorithm 3 line 8: E[i, j] = |p_i - p_j|."""
+    """EuclidianDistanceMatrix, Algorithm 3 line 8: E[i, j] = |p_i - p_j| (the library computes
+    it inside `stretching_correction`)."""
     P = len(points)
     E = np.zeros((P, P))
     for i in range(P):
@@ -46,7 +48,7 @@ def euclidean_distance_matrix(points):
 
 
 def stretching_correction(E, D, lam, points):
-    """Algorithm 1, StretchingCorrection(E, D, lambda, P)."""
+    """StretchingCorrection(E, D, lambda, P), Algorithm 1: `dimrig.stretching_correction`."""
     P = len(points)
     P_s = np.zeros((P, 3))  # line 1
     Delta = E - D  # line 2
@@ -59,8 +61,9 @@ def stretching_correction(E, D, lam, points):
     return P_s  # line 12
 
 
-def gripper_point_jacobian(gripper_pose, point):
-    """GripperPointJacobian: the rigid-body Jacobian of a point fixed to the gripper."""
+def point_jacobian(gripper_pose, point):
+    """GripperPointJacobian, Algorithm 2 line 8: the rigid-body Jacobian of a point fixed to
+    the gripper: `dimrig.point_jacobian`."""
     R, v = gripper_pose[:3, :3], gripper_pose[:3, 3]
     J = np.zeros((3, 6))
     J[:, :3] = np.eye(3)
@@ -70,14 +73,15 @@ def gripper_point_jacobian(gripper_pose, point):
 
 
 def obstacle_avoidance(gripper_pose, closest_points):
-    """Algorithm 2, ObstacleAvoidance(g, O), given ClosestPoints(g, o) for each obstacle o."""
+    """ObstacleAvoidance(g, O), Algorithm 2, given ClosestPoints(g, o) for each obstacle o (the
+    library folds it into `dimrig.avoid_obstacle` with Eq. 13, for one obstacle point)."""
     d_g, xdot, J_p = np.inf, None, None  # line 1
     for p_g, p_o in closest_points:  # lines 2-3
         v = p_g - p_o  # line 4
         if np.linalg.norm(v) < d_g:  # line 5
             d_g = np.linalg.norm(v)  # line 6
             xdot = v / np.linalg.norm(v) if d_g > 0 else np.zeros(3)  # line 7
-            J_p = gripper_point_jacobian(gripper_pose, p_g)  # line 8
+            J_p = point_jacobian(gripper_pose, p_g)  # line 8
     return J_p, xdot, d_g  # line 11
 
 
@@ -98,7 +102,8 @@ def controller_step(
     dofs=(0, 1, 2, 3, 4, 5),
     push="unit",
 ):
-    """Algorithm 3, lines 7-18: one command (G, 6) from the sensed state.
+    """The body of MainLoop, Algorithm 3 lines 7-18: one command (G, 6) from the sensed state:
+    `dimrig.Controller.step`.
 
     `dofs` are the twist components the grippers can move (without rotation, the first
     three); the solve and the avoidance use those columns only. closest[g] is the pair
@@ -108,9 +113,7 @@ def controller_step(
     """
     G = len(grasped)
     dofs = [n for n in dofs if rotation or n < 3]
-    J = local_rigidity_jacobian(
-        points, gripper_poses, grasped, D, k, rotation, rotation_scale, lever
-    )  # line 7
+    J = jacobian(points, gripper_poses, grasped, D, k, rotation, rotation_scale, lever)  # line 7
     E = euclidean_distance_matrix(points)  # line 8
     P_s = stretching_correction(E, D, lam, points)  # line 9
     columns = [6 * g + n for g in range(G) for n in dofs]
@@ -138,7 +141,7 @@ def controller_step(
     return qdot.reshape(G, 6)
 
 
-def main_loop(
+def run(
     world,
     task,
     D,
@@ -154,7 +157,7 @@ def main_loop(
     seed=0,
     push="unit",
 ):
-    """Algorithm 3, MainLoop(D, O, alpha, beta, lambda), for `iterations` passes.
+    """MainLoop(D, O, alpha, beta, lambda), Algorithm 3, for `iterations` passes: `dimrig.run`.
 
     Returns rho on the true points at the start of each pass. Line 19 is the world's
     move_grippers, which moves each gripper to q_t + qdot: printed "q_t - qdot", a

@@ -40,11 +40,11 @@ def pseudo_inverse(A, *, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
     scale = np.abs(A).max()
     if scale == 0.0:
         return np.zeros(A.T.shape)
-    inverse = _apply_pseudo_inverse(A / scale, np.eye(A.shape[0]), rank_tolerance, damping)
+    inverse = apply_pseudo_inverse(A / scale, np.eye(A.shape[0]), rank_tolerance, damping)
     return inverse / scale
 
 
-def _apply_pseudo_inverse(A, B, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
+def apply_pseudo_inverse(A, B, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
     """A+ @ B, solved from the normal equations without forming A+ (B: vector or matrix).
 
     LAPACK is called directly: for the 12 x 12 systems of a step, numpy's wrappers cost
@@ -77,9 +77,9 @@ def clamp_step(qdot, alpha):
     """
     qdot = _checks.finite_array(qdot, "qdot")
     alpha = _checks.positive(alpha, "alpha")
-    return _clamp_step(qdot, alpha)
+    return clamp_step_unchecked(qdot, alpha)
 
 
-def _clamp_step(qdot, alpha):
+def clamp_step_unchecked(qdot, alpha):
     length = np.linalg.norm(qdot)
     return qdot * (alpha / length) if length > alpha else qdot

@@ -14,9 +14,9 @@ from . import _checks
 class StretchLimits:
     """The pairs' rest distances D and tolerance lambda, prepared once for many calls.
 
-    `StretchLimits(D, lam)(points)` is `stretching_correction(points, D, lam)`: the
-    controller builds one and calls it every iteration, so the O(P^2) preparation of D is
-    not repeated.
+    `StretchLimits(D, lam).correction(points)` is `stretching_correction(points, D, lam)`,
+    Algorithm 1: the controller builds one and calls it every iteration, so the O(P^2)
+    preparation of D is not repeated.
     """
 
     def __init__(self, D, lam):
@@ -35,7 +35,8 @@ class StretchLimits:
             raise ValueError(f"points must have {self.n_points} rows to match D, got {len(points)}")
         return points
 
-    def __call__(self, points):
+    def correction(self, points):
+        """StretchingCorrection, Algorithm 1, for these limits: see `stretching_correction`."""
         points = self._check(points)
         correction = np.zeros(3 * self.n_points)
         if self.n_points < 2:
@@ -79,7 +80,7 @@ def stretching_correction(points, D, lam):
     array([[ 0.375,  0.   ,  0.   ],
            [-0.375,  0.   ,  0.   ]])
     """
-    return StretchLimits(D, lam)(points)
+    return StretchLimits(D, lam).correction(points)
 
 
 def strain(points, D):

@@ -14,35 +14,21 @@ the next command, and `observe(step)`, told after each command what happened (a 
 `dimrig.run(..., tuner=...)` feeds a tuner and sets the controller's k from it.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 from scipy.optimize import minimize_scalar
 
 from . import _checks
-from .jacobian import _jacobian, _rigidity, closest_grasped, grasp_distances
+from .jacobian import closest_grasped, grasp_distances, jacobian_unchecked, rigidity_unchecked
+from .loop import Step as Step  # what a tuner is told after each command; importable from here
 
 ARMS = (2.0, 4.0, 8.0, 16.0, 32.0, 64.0)  # per metre: the bandits' k values by default
-
-
-@dataclass
-class Step:
-    """What one iteration did: the sensed points before and after the command, the gripper
-    poses before it, the (G, 6) twists sent, and rho before and after."""
-
-    points_before: np.ndarray
-    gripper_poses: np.ndarray
-    twists: np.ndarray
-    points_after: np.ndarray
-    error_before: float
-    error_after: float
 
 
 def predicted_motion(controller, points, gripper_poses, twists, k):
     """(P, 3) the motion J(k) qdot that `controller`'s Jacobian, with rate k and its rotation
     columns unscaled, predicts."""
     rigid = _rigid_motions(controller, points, gripper_poses, twists)
-    weights = _rigidity(controller.D, controller.grasped, k)
+    weights = rigidity_unchecked(controller.D, controller.grasped, k)
     return np.einsum("pg,gpc->pc", weights, rigid)
 
 
@@ -55,7 +41,7 @@ def _rigid_motions(controller, points, gripper_poses, twists):
         closest_grasped(controller.D, controller.grasped) if controller.lever == "grasp" else None
     )
     G = len(controller.grasped)
-    J = _jacobian(
+    J = jacobian_unchecked(
         points,
         gripper_poses,
         np.ones((len(points), G)),

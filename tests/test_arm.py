@@ -6,6 +6,7 @@ import pytest
 import dimrig
 from dimrig.arm import ArmController
 from dimrig.experiments import arm_winding
+from dimrig.scenes import CYLINDER
 from dimrig.worlds.arm import ArmRope
 from tests.helpers import chain
 
@@ -53,11 +54,11 @@ def test_the_arm_jacobian_is_the_derivative_of_the_gripper_pose():
         for j in range(7):
             step = np.zeros(7)
             step[j] = 1e-3
-            world._set_joints(q0 + step)
+            world.set_joints(q0 + step)
             ahead = world.gripper_poses()[0]
-            world._set_joints(q0 - step)
+            world.set_joints(q0 - step)
             behind = world.gripper_poses()[0]
-            world._set_joints(q0)
+            world.set_joints(q0)
             turn = behind[:3, :3].T @ ahead[:3, :3]  # small: its skew part is the rotation
             omega = (
                 np.array(
@@ -83,7 +84,7 @@ def test_the_arm_starts_on_the_rope_and_refuses_bad_commands():
 
 
 def test_winding_with_the_arm_lowers_rho_within_the_joint_limits():
-    with ArmRope(cylinder=(0, 0.25, 0.15, 0.3), start=(-0.625, 0.0), base=(-0.25, -0.3)) as world:
+    with ArmRope(cylinder=CYLINDER, start=(-0.625, 0.0), base=(-0.25, -0.3)) as world:
         history = arm_winding(iterations=60, world=world)
         # the commands themselves stay within the limits (the world would clip them)
         reached = np.array(world.joint_log[:-1]) + history.commands[:, 0]

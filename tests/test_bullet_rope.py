@@ -2,9 +2,8 @@ import numpy as np
 import pytest
 
 import dimrig
+from dimrig.scenes import CYLINDER, CYLINDER_CENTER, CYLINDER_RADIUS
 from dimrig.worlds import BulletRope, SimulationError
-
-CYLINDER = (0.0, 0.25, 0.15, 0.3)
 
 
 @pytest.fixture
@@ -54,9 +53,10 @@ def test_closest_points_agree_with_the_geometry(rope):
     for _ in range(12):
         rope.move_grippers([[0.0, 0.0, 0.01, 0, 0, 0]])  # up, away from the table
     p_gripper, p_obstacle = rope.closest(0)  # now the cylinder, at (0, 0.25), r = 0.15
-    np.testing.assert_allclose(np.hypot(p_obstacle[0], p_obstacle[1] - 0.25), 0.15, atol=1e-4)
+    (x, y), radius = CYLINDER_CENTER, CYLINDER_RADIUS
+    np.testing.assert_allclose(np.hypot(p_obstacle[0] - x, p_obstacle[1] - y), radius, atol=1e-4)
     centre = rope.gripper_poses()[0][:3, 3]
-    expected = np.hypot(centre[0], centre[1] - 0.25) - 0.15 - 0.005
+    expected = np.hypot(centre[0] - x, centre[1] - y) - radius - 0.005
     assert np.linalg.norm(p_gripper - p_obstacle) == pytest.approx(expected, abs=1e-4)
 
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from dimrig.experiments import cylinder_clearance, planar_winding, rope_winding
+from dimrig.scenes import CYLINDER_CENTER, CYLINDER_HEIGHT, CYLINDER_RADIUS  # the defaults
 
-CYLINDER_CENTRE, CYLINDER_RADIUS, CYLINDER_HEIGHT = (0.0, 0.25), 0.15, 0.3  # the defaults
 GRIPPER_RADIUS = 0.005
 
 
@@ -22,7 +22,7 @@ def test_rope_winding_lowers_rho(winding):
 def test_the_gripper_never_touches_the_cylinder_or_the_table(winding):
     centres = winding.gripper_poses[:, 0, :3, 3]
     assert np.all(winding.clearance > 0)
-    beside = np.hypot(centres[:, 0] - CYLINDER_CENTRE[0], centres[:, 1] - CYLINDER_CENTRE[1])
+    beside = np.hypot(centres[:, 0] - CYLINDER_CENTER[0], centres[:, 1] - CYLINDER_CENTER[1])
     below_top = centres[:, 2] < CYLINDER_HEIGHT + GRIPPER_RADIUS
     assert np.all(beside[below_top] > CYLINDER_RADIUS + GRIPPER_RADIUS)
     assert np.all(centres[:, 2] > GRIPPER_RADIUS)

@@ -27,7 +27,7 @@ def test_figures_says_what_it_made(tmp_path, capsys):
 
 def test_the_tests_run_the_book_in_test_mode():
     assert notebook.test_mode()
-    assert notebook.choose(500, 20) == 20
+    assert notebook.full_or_short(500, 20) == 20
 
 
 def test_committed_notebooks_hold_no_outputs():

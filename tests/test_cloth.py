@@ -126,7 +126,7 @@ def test_histories_concatenate():
 
 @pytest.fixture(scope="module")
 def spreading():
-    return cloth_spreading(quick=True)
+    return cloth_spreading(iterations=120)
 
 
 def test_the_cloth_covers_more_of_the_table_over_time(spreading):
@@ -163,7 +163,7 @@ def test_the_grippers_pinch_a_patch_so_rotation_takes_part(spreading):
 
 
 def test_turning_rotation_off_changes_the_spreading(spreading):
-    translating = cloth_spreading(quick=True, rotation=False)
+    translating = cloth_spreading(iterations=120, rotation=False)
     assert np.abs(translating.commands[:, :, 3:]).max() == 0
     gap = np.abs(translating.errors - spreading.errors).max()
     assert gap > 0.5, gap  # metres of rho: the turns moved the cloth
@@ -213,7 +213,7 @@ def test_the_hand_off_gives_the_user_the_robots_points():
 
 @pytest.fixture(scope="module")
 def stretching():
-    return {flag: stretching_compensation(correction=flag, quick=True) for flag in (True, False)}
+    return {flag: stretching_compensation(correction=flag) for flag in (True, False)}
 
 
 def test_the_correction_keeps_the_strain_well_below(stretching):
@@ -230,7 +230,7 @@ def test_the_robot_gives_way_toward_the_centre(stretching):
 
 
 def test_the_widget_user_moves_its_gripper_and_the_robot_answers():
-    from dimrig.viz.user import WidgetUser
+    from dimrig.users import WidgetUser
 
     world, task, controller = collaborative_cloth(n=6)
     with world:

@@ -1,5 +1,8 @@
 """A correct answer passes; the usual wrong ones are caught with a message that helps."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -227,3 +230,13 @@ def test_the_teachers_answer_passes_and_typical_mistakes_are_explained(check, so
         verdict = check(wrong)
         assert not verdict.passed
         assert hint in str(verdict), f"{check.__name__} on {wrong}: {verdict}"
+
+
+def test_the_exercises_import_neither_a_simulator_nor_a_viewer():
+    """A reader without pybullet, pymunk, meshcat or matplotlib can still check answers."""
+    heavy = ("pybullet", "pymunk", "meshcat", "matplotlib")
+    code = f"import sys; import dimrig.exercises; print([m for m in {heavy} if m in sys.modules])"
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    )
+    assert result.stdout.strip() == "[]", result.stdout + result.stderr

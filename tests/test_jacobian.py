@@ -129,9 +129,7 @@ def test_fast_jacobian_agrees_with_the_literal_transcription(seed, lever, rotati
     fast = dimrig.jacobian(
         points, poses, grasped, D, k, rotation=rotation, rotation_scale=scale, lever=lever
     )
-    literal = reference.local_rigidity_jacobian(
-        points, poses, grasped, D, k, rotation, scale, lever
-    )
+    literal = reference.jacobian(points, poses, grasped, D, k, rotation, scale, lever)
     np.testing.assert_allclose(fast, literal, atol=1e-12)
 
 

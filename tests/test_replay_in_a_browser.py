@@ -9,7 +9,8 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-from dimrig.experiments import cylinder_targets, rope_winding
+from dimrig.experiments import rope_winding
+from dimrig.scenes import CYLINDER, cylinder_targets
 from dimrig.viz.scene import MeshcatView, save_replay
 
 CHROMIUM = shutil.which("chromium")
@@ -77,7 +78,7 @@ def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
     page = save_replay(
         tmp_path / "replay.html",
         history,
-        cylinders=[(0.0, 0.25, 0.15, 0.3)],
+        cylinders=[CYLINDER],
         table=((-0.5, -0.5), (1.5, 0.7)),
         targets=cylinder_targets(),
     )
@@ -93,7 +94,7 @@ def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
 
 def test_the_live_view_runs_without_a_browser_and_leaves_no_server():
     before = meshcat_servers()
-    with MeshcatView(5, 1, cylinders=[(0.0, 0.25, 0.15, 0.3)], targets=cylinder_targets()) as view:
+    with MeshcatView(5, 1, cylinders=[CYLINDER], targets=cylinder_targets()) as view:
         assert view.url().startswith("http://127.0.0.1:")
         view.update(np.zeros((5, 3)), np.eye(4)[None])
         assert meshcat_servers() - before  # its own server was running

@@ -1,5 +1,6 @@
 """Sweeps: the cache, the resume after an interruption, the three executors, bad arguments."""
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -7,8 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dimrig import sweeps
-from dimrig.figures import main
+from dimrig.figures import main, sweeps
 from tests.helpers import CALLS
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -67,6 +67,21 @@ def test_a_damaged_cache_file_is_recomputed(tmp_path):
     cache.put(run, "fine")
     cache.path(run).write_bytes(b"\x80\x05 truncated")
     assert cache.get(run) is None
+
+
+def test_the_code_version_follows_what_computes_and_not_what_draws(tmp_path):
+    copy = tmp_path / "dimrig"
+    shutil.copytree(sweeps.ROOT, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    assert sweeps.source_version(copy) == sweeps.code_version()
+    before = sweeps.source_version(copy)
+    for drawing in ("figures/rope.py", "figures/sweeps.py", "viz/curves.py", "__main__.py"):
+        with open(copy / drawing, "a") as file:
+            file.write("# a drawing change\n")
+    (copy / "figures" / "new_group.py").write_text("x = 1\n")
+    assert sweeps.source_version(copy) == before
+    with open(copy / "jacobian.py", "a") as file:
+        file.write("# a change to what computes\n")
+    assert sweeps.source_version(copy) != before
 
 
 def _rope_runs():

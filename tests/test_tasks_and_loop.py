@@ -80,12 +80,12 @@ def test_history_keeps_each_iterations_state_not_a_reference_to_the_worlds():
     np.testing.assert_array_equal(origins[0], [0, 0, 0])
 
 
-def test_run_is_the_literal_main_loop():
+def test_run_is_the_literal_algorithm_3():
     for noise in (0.0, 0.01):
         world, task, controller = _rigid_setup([((0.15, 0.05, -0.05), 0.05)], seed=1)
         history = dimrig.run(world, task, controller, iterations=40, noise=noise, seed=3)
         world, task, _ = _rigid_setup([((0.15, 0.05, -0.05), 0.05)], seed=1)
-        errors = reference.main_loop(
+        errors = reference.run(
             world,
             task,
             controller.D,
@@ -116,15 +116,6 @@ def test_run_refuses_a_controller_that_moves_what_the_world_cannot():
     world.dofs = (0, 1, 5)
     with pytest.raises(ValueError, match="dofs"):
         dimrig.run(world, task, controller, 5)
-
-
-def test_history_survives_a_round_trip(tmp_path):
-    world, task, controller = _rigid_setup()
-    history = dimrig.run(world, task, controller, 5)
-    history.save(tmp_path / "run.npz")
-    loaded = dimrig.History.load(tmp_path / "run.npz")
-    np.testing.assert_array_equal(loaded.points, history.points)
-    np.testing.assert_array_equal(loaded.errors, history.errors)
 
 
 def test_run_records_coverage_for_a_coverage_task():

@@ -1,22 +1,21 @@
 """The paper's experiments, one function each, lengths in metres."""
 
+from ..scenes import cylinder_targets, table_targets, winding_targets
+from ..users import ScriptedUser, regrasp
 from .cloth import (
-    ScriptedUser,
     cloth_spreading,
     collaborative_cloth,
     collaborative_folding,
     corner_patch,
     folding_plan,
-    regrasp,
     stretching_compensation,
     stretching_plan,
     symmetry_recovery,
     table_clearance,
-    table_targets,
 )
 from .finite_difference import finite_difference_jacobian, finite_difference_study
-from .planar import planar_winding, rigidity_profile, winding_targets
-from .rope import arm_winding, cylinder_clearance, cylinder_targets, rope_winding
+from .planar import planar_winding, rigidity_profile
+from .rope import arm_winding, cylinder_clearance, rope_winding
 
 __all__ = [
     "ScriptedUser",

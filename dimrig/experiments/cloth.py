@@ -4,22 +4,14 @@
 import numpy as np
 
 from .. import Controller, _checks, run
-from ..notebook import choose
+from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
 from ..tuning import tuner
+from ..users import ScriptedUser
 from ..worlds import BulletCloth
 
-TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (book/notes.md, 'From the 2013 code')
-TABLE_TOP = 0.3
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
 GRIPPER_RADIUS = 0.005
-
-
-def table_targets(half=TABLE_HALF, top=TABLE_TOP, step=0.0125):
-    """The table top sampled every `step` metres (1.25 cm, book/notes.md): the spreading targets."""
-    xs = np.arange(-half, half + 1e-9, step)
-    x, y = np.meshgrid(xs, xs)
-    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top)]
 
 
 def corner_patch(n, corner, pinch=2):
@@ -45,9 +37,8 @@ def cloth_spreading(
     *,
     k=14.0,
     noise=0.0,
-    iterations=None,
+    iterations=400,
     seed=0,
-    quick=False,
     n=15,
     lam=0.005,
     beta=400.0,
@@ -79,22 +70,19 @@ def cloth_spreading(
     0.05 mm of the table top (1.7 mm at 400 /m). 400 /m with alpha = 2 mm keeps
     alpha * beta < 1 (chapter 6). A target is covered when
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
-    with 1 cm). 400 iterations, 120 when `quick`, 40 in test mode. `jitter` (metres) moves
+    with 1 cm). 400 iterations by default. `jitter` (metres) moves
     where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
     (`dimrig.tuning`). Returns the History, whose `coverage` is the fraction of the table's
     targets covered.
     """
-    if iterations is None:
-        iterations = 120 if quick else choose(400, 40)
     task = Coverage(table_targets(), covered=covered)
     grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
-    table = (0.0, 0.0, TABLE_HALF, TABLE_HALF, TABLE_TOP)
     corner = (-CLOTH_SIZE / 2, -0.6)
     with BulletCloth(
         n=n,
         size=CLOTH_SIZE,
         grasp=grasp,
-        table=table,
+        table=TABLE,
         corner=corner,
         height=TABLE_TOP + 0.03,
         seed=seed,
@@ -130,80 +118,6 @@ def table_clearance(history, half=TABLE_HALF, top=TABLE_TOP, gripper_radius=GRIP
     outside = np.linalg.norm(np.maximum(np.maximum(low - centres, centres - high), 0.0), axis=-1)
     inside = np.minimum(np.max(np.maximum(low - centres, centres - high), axis=-1), 0.0)
     return outside + inside - gripper_radius
-
-
-# -- the user of Sections V.C and V.D ---------------------------------------------------------
-
-
-REGRASPING = ("grasp", "release")  # the plan steps that change the grasp
-
-
-def regrasp(world, kind, argument):
-    """Do a plan's ("grasp", {g: indices}) or ("release", [g, ...]) step on the world."""
-    if kind == "grasp":
-        for g, indices in argument.items():
-            world.grasp(g, indices)
-    else:
-        for g in argument:
-            world.release(g)
-
-
-class ScriptedUser:
-    """A user who follows a fixed plan, one step after another: the default user.
-
-    The plan is a list of steps:
-    ("move", positions) brings the user's grippers in straight lines to the (U, 3)
-    `positions`, each at most `speed` metres per iteration; ("wait", iterations) holds them
-    still; ("grasp", {g: indices}) puts world gripper g on those points, and
-    ("release", [g, ...]) opens grippers. Re-grasps name the robot's grippers too: as in the
-    paper, the person running the experiment places every gripper (Section V.C).
-    `log` records (iteration, step) as each step finishes; `done` once the plan is over.
-    """
-
-    def __init__(self, plan, n_grippers=2, speed=0.003):
-        self.plan = list(plan)
-        self.n_grippers = _checks.count(n_grippers, "n_grippers")
-        self.speed = _checks.positive(speed, "speed")
-        for step in self.plan:
-            if not (isinstance(step, tuple) and len(step) == 2):
-                raise ValueError(f"plan steps must be (kind, argument) pairs, got {step!r}")
-            if step[0] not in ("move", "wait", *REGRASPING):
-                raise ValueError(f"plan step kinds are move, wait, grasp, release: {step[0]!r}")
-        self.step = 0
-        self.iteration = 0
-        self.waited = 0
-        self.log = []
-
-    @property
-    def done(self):
-        return self.step >= len(self.plan)
-
-    def _finish(self):
-        self.log.append((self.iteration, self.step))
-        self.step += 1
-        self.waited = 0
-
-    def twists(self, world):
-        """This iteration's (U, 6) twists; grasps and releases happen on the way."""
-        twists = np.zeros((self.n_grippers, 6))
-        while not self.done:
-            kind, argument = self.plan[self.step]
-            if kind in REGRASPING:
-                regrasp(world, kind, argument)
-            elif kind == "wait":
-                if self.waited < argument:
-                    self.waited += 1
-                    break
-            else:
-                here = world.gripper_poses()[: self.n_grippers, :3, 3]
-                gap = np.asarray(argument, dtype=float) - here
-                length = np.linalg.norm(gap, axis=1, keepdims=True)
-                if length.max() > 1e-6:
-                    twists[:, :3] = gap * np.minimum(1.0, self.speed / np.maximum(length, 1e-12))
-                    break
-            self._finish()
-        self.iteration += 1
-        return twists
 
 
 def _corners(n):
@@ -319,21 +233,21 @@ def folding_plan(n=14, height=0.8, size=CLOTH_SIZE, pause=40):
     return plan
 
 
-def collaborative_folding(*, user=None, iterations=None, seed=0, quick=False, n=14, **cloth):
+def collaborative_folding(
+    *, user=None, iterations=2000, seed=0, n=14, pause=40, speed=0.003, **cloth
+):
     """Fold a cloth twice with a user, by symmetry preservation (Section V.C).
 
     The set-up is `collaborative_cloth`. `user=None` is the `ScriptedUser` with
-    `folding_plan`, run through to the hand-off (`quick`: twice the speed, half the pauses);
+    `folding_plan`, its moves at `speed` metres an iteration and each followed by `pause`
+    iterations, run through to the hand-off (`iterations` is only a bound: the user decides);
     any object with `n_grippers`, `done` and `twists(world)` can take its place. `cloth` are
     `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch: translation only by
     default, and its docstring says why). Returns the History; its rows have every gripper,
     the user's first.
     """
     if user is None:
-        pause, speed = (20, 0.006) if quick else (40, 0.003)
         user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
-    if iterations is None:
-        iterations = 2000  # the user decides when it is over
     world, task, controller = collaborative_cloth(n, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user)
@@ -377,9 +291,7 @@ def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
     ]
 
 
-def stretching_compensation(
-    *, correction=True, iterations=None, seed=0, quick=False, n=14, **cloth
-):
+def stretching_compensation(*, correction=True, iterations=2000, seed=0, n=14, **cloth):
     """The user pulls the cloth past what it allows (Section V.D, Fig. 8).
 
     The set-up of `collaborative_cloth`, with the same symmetry task; the user follows
@@ -387,12 +299,9 @@ def stretching_compensation(
     gripper gives way toward the centre instead of mirroring the pull; `correction=False`
     leaves Algorithm 1 out, and the cloth overstretches. History.stretch is the largest
     strain. `cloth` are `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch). The
-    whole plan takes 200 iterations, a few seconds: `quick`
-    changes nothing.
+    whole plan takes about 200 iterations, a few seconds (`iterations` is only a bound).
     """
     user = ScriptedUser(stretching_plan(), speed=0.003)
-    if iterations is None:
-        iterations = 2000
     world, task, controller = collaborative_cloth(n, correction=correction, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user)

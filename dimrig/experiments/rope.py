@@ -4,42 +4,28 @@ import numpy as np
 
 from .. import Controller, run
 from ..arm import ArmController
-from ..notebook import choose
+from ..scenes import (
+    CYLINDER,
+    CYLINDER_CENTER,
+    CYLINDER_HEIGHT,
+    CYLINDER_RADIUS,
+    cylinder_targets,
+)
+from ..scenes import ROPE_RADIUS as ROPE_RADIUS  # importable from here as before
 from ..tasks import Coverage
 from ..tuning import tuner
 from ..worlds import BulletRope
 from ..worlds.arm import ArmRope
-
-CYLINDER_HEIGHT = 0.3
-ROPE_RADIUS = 0.01
-
-
-def cylinder_targets(
-    center=(0.0, 0.25),
-    radius=0.15,
-    height=CYLINDER_HEIGHT,
-    step=0.3,
-    levels=30,
-    rope_radius=ROPE_RADIUS,
-):
-    """The cylinder's side (no caps) sampled every `step` radians around and at `levels`
-    heights, at the radius plus half the rope's radius (book/notes.md, 'From the 2013 code')."""
-    angles = np.arange(0.0, 2 * np.pi, step)
-    heights = (np.arange(levels) + 0.5) * height / levels
-    a, h = np.meshgrid(angles, heights)
-    r = radius + rope_radius / 2
-    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
 
 
 def rope_winding(
     *,
     k=10.0,
     noise=0.0,
-    iterations=None,
+    iterations=800,
     seed=0,
-    cylinder_radius=0.15,
-    cylinder_center=(0.0, 0.25),
-    quick=False,
+    cylinder_radius=CYLINDER_RADIUS,
+    cylinder_center=CYLINDER_CENTER,
     lam=0.005,
     beta=200.0,
     alpha=0.003,
@@ -56,12 +42,10 @@ def rope_winding(
     k per metre (its 0.5 -> 10 /m); translation only (Section V.A); steps of at most 3 mm, so
     that alpha * beta < 1: the last approach to an obstacle then shrinks geometrically
     instead of stepping through it.
-    800 iterations, 40 when `quick` or in test mode. `jitter` (metres) moves where the rope
+    800 iterations by default. `jitter` (metres) moves where the rope
     is laid, drawn from `seed`, as the noise is. `k` may also be a tuner or its name ("fit",
     "ucb1", "kalman", "auto"; `dimrig.tuning`). Returns the run's History.
     """
-    if iterations is None:
-        iterations = 40 if quick else choose(800, 40)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
     with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), jitter=jitter) as world:
@@ -73,7 +57,11 @@ def rope_winding(
 
 
 def cylinder_clearance(
-    history, center=(0.0, 0.25), radius=0.15, height=CYLINDER_HEIGHT, gripper_radius=0.005
+    history,
+    center=CYLINDER_CENTER,
+    radius=CYLINDER_RADIUS,
+    height=CYLINDER_HEIGHT,
+    gripper_radius=0.005,
 ):
     """(T,) the distance from the gripper's sphere to the cylinder at each iteration, from
     the geometry (History.clearance is to the nearest obstacle, which is often the table)."""
@@ -88,9 +76,8 @@ def cylinder_clearance(
 def arm_winding(
     *,
     k=10.0,
-    iterations=None,
+    iterations=800,
     seed=0,
-    quick=False,
     lam=0.005,
     beta=200.0,
     alpha=0.003,
@@ -100,9 +87,7 @@ def arm_winding(
     """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12):
     the same task and parameters, commands in joint space (`dimrig.arm.ArmController`).
     `world` may be an open ArmRope to use instead (and leave open), to inspect afterwards."""
-    if iterations is None:
-        iterations = 40 if quick else choose(800, 40)
-    cylinder = (0.0, 0.25, 0.15, CYLINDER_HEIGHT)
+    cylinder = CYLINDER
     task = Coverage(cylinder_targets(), covered=0.01)
     own = world is None
     if own:

@@ -6,6 +6,8 @@ a cloth alike, in any browser, with no server. The meshcat server needed to buil
 runs on 127.0.0.1 only, and is stopped as soon as the page is built.
 """
 
+from pathlib import Path
+
 import meshcat
 import meshcat.geometry as g
 import meshcat.transformations as tf
@@ -145,3 +147,15 @@ def save_replay(path, history, *, every=1, fps=20, **scene):
     with open(path, "w") as file:
         file.write(page)
     return path
+
+
+def show_replay(path, history, *, height=420, **replay):
+    """`save_replay` to `path`, then the page as an IPython HTML object for a notebook cell: an
+    iframe that holds the whole page (so it plays without the file, and offline). `replay`
+    takes save_replay's every, fps and scene options."""
+    import html
+
+    from IPython.display import HTML
+
+    page = Path(save_replay(path, history, **replay)).read_text()
+    return HTML(f'<iframe srcdoc="{html.escape(page)}" width="100%" height="{height}"></iframe>')

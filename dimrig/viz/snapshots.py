@@ -3,6 +3,9 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
+# The grippers of Figs. 6 and 8, for `gripper_colors`: the user's two grey, the robot's two blue.
+USER_AND_ROBOT = ["0.5", "0.5", "tab:blue", "tab:blue"]
+
 
 def snapshot_strip(
     history,

@@ -5,7 +5,8 @@ sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indic
 release(g). Only this package and the visualisation import a simulator or a viewer.
 """
 
-from .bullet import BulletCloth, BulletRope
+from .cloth import BulletCloth
 from .planar import PlanarRope, SimulationError
+from .rope import BulletRope
 
 __all__ = ["BulletCloth", "BulletRope", "PlanarRope", "SimulationError"]

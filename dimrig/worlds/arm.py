@@ -12,7 +12,8 @@ import pybullet as p
 import pybullet_data
 
 from .. import _checks
-from .bullet import BulletRope, _pose, _quaternion
+from .bullet import bullet_quaternion, pose_matrix
+from .rope import BulletRope
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # the gripper pointing down at the table
 
@@ -57,11 +58,11 @@ class ArmRope(BulletRope):
             self.arm,
             self.end,
             list(position),
-            _quaternion(DOWN),
+            bullet_quaternion(DOWN),
             maxNumIterations=200,
             residualThreshold=1e-6,
         )
-        self._set_joints(np.clip(start, self.limits[:, 0], self.limits[:, 1]))
+        self.set_joints(np.clip(start, self.limits[:, 0], self.limits[:, 1]))
         self.joint_log = [self.joints()]
         return g
 
@@ -80,7 +81,9 @@ class ArmRope(BulletRope):
             [s[0] for s in self._call(p.getJointStates, self.arm, range(self.n_joints))]
         )
 
-    def _set_joints(self, q):
+    def set_joints(self, q):
+        """Put the arm's joints at the angles `q` at once (no motion in between), and the
+        gripper, and what it holds, with it."""
         for j, angle in enumerate(q):
             self._call(p.resetJointState, self.arm, j, float(angle))
         self._follow()
@@ -89,13 +92,13 @@ class ArmRope(BulletRope):
         """(8, 3) the arm's base and link origins with the joints at `angles` (for drawing;
         the arm is put back where it was)."""
         now = self.joints()
-        self._set_joints(angles)
+        self.set_joints(angles)
         base = self._call(p.getBasePositionAndOrientation, self.arm)[0]
         links = [
             self._call(p.getLinkState, self.arm, j, computeForwardKinematics=True)[4]
             for j in range(self.n_joints)
         ]
-        self._set_joints(now)
+        self.set_joints(now)
         return np.array([base, *links])
 
     def _end(self):
@@ -109,7 +112,7 @@ class ArmRope(BulletRope):
         self._call(p.resetBasePositionAndOrientation, self._grippers[0], position, orientation)
 
     def gripper_poses(self):
-        return _pose(*self._end())[None]
+        return pose_matrix(*self._end())[None]
 
     def arm_jacobian(self):
         """(6, 7): the gripper's twist per joint velocity, rotation in the gripper's frame."""
@@ -133,7 +136,7 @@ class ArmRope(BulletRope):
         start = self.joints()
         goal = np.clip(start + qdot, self.limits[:, 0], self.limits[:, 1])
         for step in range(1, self.steps_per_command + 1):
-            self._set_joints(start + (goal - start) * step / self.steps_per_command)
+            self.set_joints(start + (goal - start) * step / self.steps_per_command)
             self._call(p.stepSimulation)
         for _ in range(self.settle_steps):
             self._call(p.stepSimulation)

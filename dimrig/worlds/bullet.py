@@ -1,4 +1,4 @@
-"""Worlds in pybullet (chapters 6-9): the paper's own simulator, used as a black box.
+"""The pybullet worlds' base (chapters 6-12): the paper's own simulator, used as a black box.
 
 Each world owns one pybullet physics client in DIRECT mode (no window; `gui=True` opens one
 for local use), so that many worlds can live and die in one process. Grippers are small
@@ -7,9 +7,6 @@ hold the object through constraints (a pinch grasp), and collide with nothing: k
 off obstacles is the controller's job, and their distance to each obstacle comes from
 Bullet's own collision detector (getClosestPoints), as in the paper.
 """
-
-import os
-import tempfile
 
 import numpy as np
 import pybullet as p
@@ -22,19 +19,19 @@ from .planar import SimulationError
 ALL_DOFS = (0, 1, 2, 3, 4, 5)
 
 
-def _quaternion(R):
+def bullet_quaternion(R):
     """pybullet's (x, y, z, w) quaternion of a rotation matrix."""
     return Rotation.from_matrix(R).as_quat().tolist()
 
 
-def _laid(where, seed, jitter):
+def laid_at(where, seed, jitter):
     """Where an object is laid: (x, y) `where` moved by a Gaussian of `jitter` metres drawn
     from `seed`, so that seeds differ where the object starts as well as in the noise."""
     jitter = _checks.nonnegative(jitter, "jitter")
     return where + np.random.default_rng(seed).normal(0.0, jitter, 2)
 
 
-def _pose(position, quaternion):
+def pose_matrix(position, quaternion):
     pose = np.eye(4)
     pose[:3, :3] = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
     pose[:3, 3] = position
@@ -160,7 +157,10 @@ class BulletWorld:
     def gripper_poses(self):
         """(G, 4, 4) world-from-gripper transforms."""
         return np.stack(
-            [_pose(*self._call(p.getBasePositionAndOrientation, body)) for body in self._grippers]
+            [
+                pose_matrix(*self._call(p.getBasePositionAndOrientation, body))
+                for body in self._grippers
+            ]
         )
 
     def closest(self, g):
@@ -197,7 +197,7 @@ class BulletWorld:
                     p.resetBasePositionAndOrientation,
                     body,
                     list(target[:3, 3]),
-                    _quaternion(target[:3, :3]),
+                    bullet_quaternion(target[:3, :3]),
                 )
             self._call(p.stepSimulation)
         for _ in range(self.settle_steps):
@@ -211,249 +211,3 @@ class BulletWorld:
                 f"{type(self).__name__} blew up (a point is NaN or over 100 m away): lower dt, "
                 f"the step alpha or the stiffness"
             )
-
-
-class BulletRope(BulletWorld):
-    """The paper's rope: `n` capsules of radius `radius` joined end to end by springy
-    point-to-point constraints, `length` metres long, lying on a table along +x from
-    `start` (x, y), moved by a seeded Gaussian `jitter` (metres) if asked. `grasp` holds the
-    capsule indices held, one gripper each; `cylinder` is an optional (x, y, radius, height)
-    obstacle. Defaults: 1.25 m, 50 capsules of 1 cm radius (book/notes.md, 'Units').
-
-    >>> with BulletRope(n=10, length=0.25) as rope:
-    ...     rope.sense_points().shape, rope.gripper_poses().shape
-    ((10, 3), (1, 4, 4))
-    """
-
-    def __init__(
-        self,
-        n=50,
-        length=1.25,
-        radius=0.01,
-        grasp=(0,),
-        cylinder=None,
-        seed=0,
-        *,
-        start=(0.0, 0.0),
-        jitter=0.0,
-        mass=0.01,
-        friction=0.5,
-        damping=0.5,
-        joint_force=50.0,
-        **options,
-    ):
-        self.n = _checks.count(n, "n", minimum=2)
-        self.length = _checks.positive(length, "length")
-        self.radius = _checks.positive(radius, "radius")
-        self.segment = self.length / self.n
-        if self.segment <= 2 * self.radius:
-            raise ValueError(
-                f"radius must be below half a segment ({self.segment / 2:.4f} m) "
-                f"for {n} capsules over {length} m, got {radius}"
-            )
-        mass = _checks.positive(mass, "mass")
-        friction = _checks.nonnegative(friction, "friction")
-        damping = _checks.nonnegative(damping, "damping")
-        joint_force = _checks.positive(joint_force, "joint_force")
-        grasp = [int(i) for i in np.atleast_1d(np.asarray(grasp))]
-        if not grasp or min(grasp) < 0 or max(grasp) >= self.n:
-            raise ValueError(f"grasp must hold capsule indices in [0, {self.n}), got {grasp}")
-        start = _checks.finite_array(start, "start", (2,))
-        if cylinder is not None:
-            cylinder = _checks.finite_array(cylinder, "cylinder", (4,))
-            if np.any(cylinder[2:] <= 0):
-                raise ValueError("cylinder must be (x, y, radius, height) with radius, height > 0")
-        start = _laid(start, seed, jitter)
-        super().__init__(**options)
-        self.seed = seed
-
-        x = start[0] + self.segment * (np.arange(self.n) + 0.5)
-        self.rest_points = np.c_[x, np.full(self.n, start[1]), np.full(self.n, self.radius)]
-        self.edges = np.c_[np.arange(self.n - 1), np.arange(1, self.n)]
-        shape = self._call(
-            p.createCollisionShape,
-            p.GEOM_CAPSULE,
-            radius=self.radius,
-            height=self.segment - 2 * self.radius,
-        )
-        along_x = p.getQuaternionFromEuler([0.0, np.pi / 2, 0.0])  # capsule axis z -> x
-        self.capsules = []
-        for position in self.rest_points:
-            body = self._call(
-                p.createMultiBody, mass, shape, basePosition=list(position), baseOrientation=along_x
-            )
-            self._call(
-                p.changeDynamics,
-                body,
-                -1,
-                lateralFriction=friction,
-                linearDamping=damping,
-                angularDamping=damping,
-            )
-            self.capsules.append(body)
-        half = self.segment / 2
-        for a, b in zip(self.capsules[:-1], self.capsules[1:], strict=True):
-            joint = self._call(
-                p.createConstraint,
-                a,
-                -1,
-                b,
-                -1,
-                p.JOINT_POINT2POINT,
-                [0, 0, 0],
-                [0, 0, half],
-                [0, 0, -half],
-            )
-            self._call(p.changeConstraint, joint, maxForce=joint_force)
-            self._call(p.setCollisionFilterPair, a, b, -1, -1, 0)
-        if cylinder is not None:
-            self.add_cylinder(*cylinder)
-        for i in grasp:
-            self.grasp(len(self._grippers), [i])
-
-    def sense_points(self):
-        """(n, 3) capsule centres."""
-        return np.array(
-            [self._call(p.getBasePositionAndOrientation, body)[0] for body in self.capsules]
-        )
-
-    def _attach(self, gripper, indices):
-        """Pin each capsule to the gripper where it is, with a fixed joint."""
-        g_position, g_orientation = self._call(p.getBasePositionAndOrientation, gripper)
-        inverse = p.invertTransform(g_position, g_orientation)
-        pins = []
-        for i in indices:
-            capsule = self.capsules[int(i)]
-            c_position, c_orientation = self._call(p.getBasePositionAndOrientation, capsule)
-            offset, turn = p.multiplyTransforms(*inverse, c_position, c_orientation)
-            pin = self._call(
-                p.createConstraint,
-                gripper,
-                -1,
-                capsule,
-                -1,
-                p.JOINT_FIXED,
-                [0, 0, 0],
-                offset,
-                [0, 0, 0],
-                turn,
-            )
-            self._call(p.changeConstraint, pin, maxForce=1000.0)
-            pins.append(pin)
-        return pins
-
-
-def _grid_obj(path, n, size):
-    """An n x n grid of vertices, `size` metres square at z = 0, as a triangle mesh file.
-
-    Each square is cut along its diagonal that points to the centre, so that the
-    mesh, and the cloth's springs, are mirror-symmetric about both midlines: a symmetry task
-    (Section V.C) then asks for a shape the cloth can take."""
-    xs = np.linspace(0.0, size, n)
-    with open(path, "w") as file:
-        for j in range(n):
-            for i in range(n):
-                file.write(f"v {xs[i]:.9f} {xs[j]:.9f} 0\n")
-        for j in range(n - 1):
-            for i in range(n - 1):
-                a = j * n + i + 1  # OBJ counts vertices from 1
-                b, c, d = a + 1, a + n + 1, a + n  # counter-clockwise around the square
-                if (2 * i + 1 < n - 1) == (2 * j + 1 < n - 1):
-                    file.write(f"f {a} {b} {c}\nf {a} {c} {d}\n")
-                else:
-                    file.write(f"f {a} {b} {d}\nf {b} {c} {d}\n")
-
-
-class BulletCloth(BulletWorld):
-    """A square cloth of n x n nodes, `size` metres wide, as a mass-spring soft body.
-
-    It is laid flat at height `height`, its corner node 0 at `corner` (x, y) moved by a
-    seeded Gaussian `jitter` (metres) if asked, row by row
-    along +x then +y (node j * n + i). `grasp` holds the node indices of each gripper
-    (default: the two corners of the first row). `table` is an optional box
-    (x, y, half width, half depth, height) standing on the floor. Soft bodies need
-    pybullet's deformable world; a 0.01 kg cloth goes unstable (book/notes.md, 'pybullet').
-
-    >>> with BulletCloth(n=5, size=0.2) as cloth:
-    ...     cloth.sense_points().shape, len(cloth.grasped)
-    ((25, 3), 2)
-    """
-
-    def __init__(
-        self,
-        n=20,
-        size=0.5,
-        grasp=None,
-        table=None,
-        seed=0,
-        *,
-        height=0.3,
-        corner=(0.0, 0.0),
-        jitter=0.0,
-        mass=0.2,
-        stiffness=40.0,
-        damping=0.1,
-        friction=0.5,
-        **options,
-    ):
-        self.n = _checks.count(n, "n", minimum=2)
-        self.size = _checks.positive(size, "size")
-        height = _checks.nonnegative(height, "height")
-        corner = _checks.finite_array(corner, "corner", (2,))
-        mass = _checks.positive(mass, "mass")
-        stiffness = _checks.positive(stiffness, "stiffness")
-        damping = _checks.nonnegative(damping, "damping")
-        friction = _checks.nonnegative(friction, "friction")
-        grasp = [[0], [self.n - 1]] if grasp is None else grasp
-        grasp = _checks.grasp_sets(grasp, self.n * self.n, "grasp")
-        if table is not None:
-            table = _checks.finite_array(table, "table", (5,))
-            if np.any(table[2:] <= 0):
-                raise ValueError("table must be (x, y, half width, half depth, height) > 0")
-        corner = _laid(corner, seed, jitter)
-        super().__init__(deformable=True, **options)
-        self.seed = seed
-
-        xs = np.linspace(0.0, self.size, self.n)
-        x, y = np.meshgrid(xs, xs)
-        self.rest_points = np.c_[
-            corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(self.n * self.n, height)
-        ]
-        # Laid flat, the square is convex: its geodesic distances are the Euclidean ones
-        # (footnote 1), as in the lab's code. Paths along the grid lines would overstate the
-        # diagonals by up to sqrt(2), and so the stretch allowed off the grid's axes.
-        self.edges = None
-        with tempfile.TemporaryDirectory() as folder:
-            mesh = os.path.join(folder, "cloth.obj")
-            _grid_obj(mesh, self.n, self.size)
-            self.body = self._call(
-                p.loadSoftBody,
-                mesh,
-                basePosition=[corner[0], corner[1], height],
-                scale=1.0,
-                mass=mass,
-                useNeoHookean=0,
-                useBendingSprings=1,
-                useMassSpring=1,
-                springElasticStiffness=stiffness,
-                springDampingStiffness=damping,
-                springDampingAllDirections=1,
-                useSelfCollision=0,
-                frictionCoeff=friction,
-                useFaceContact=1,
-                collisionMargin=0.005,
-            )
-        if table is not None:
-            x, y, half_width, half_depth, top = table
-            self.add_box([x, y, top / 2], [half_width, half_depth, top / 2])
-        for indices in grasp:
-            self.grasp(len(self._grippers), indices)
-
-    def sense_points(self):
-        """(n * n, 3) node positions of the simulated mesh."""
-        _, vertices = self._call(p.getMeshData, self.body, -1, flags=p.MESH_DATA_SIMULATION_MESH)
-        return np.array(vertices)
-
-    def _attach(self, gripper, indices):
-        """Anchor each node to the gripper where it is."""
-        return [self._call(p.createSoftBodyAnchor, self.body, int(i), gripper, -1) for i in indices]

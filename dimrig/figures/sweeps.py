@@ -6,12 +6,13 @@ it: the function, the keywords (seed included), the source of the code that comp
 the versions of the numerical packages. A result is written to a temporary file and renamed
 into place, so an interrupted sweep leaves only whole results behind, and the next one
 computes only what is missing. Runs go through a `concurrent.futures.Executor`: in this
-process, a local process pool, or Dask (a LocalCluster here, or a scheduler elsewhere).
+process, a local pool of spawned processes, or Dask (a LocalCluster here, or a scheduler elsewhere).
 """
 
 import hashlib
 import importlib
 import json
+import multiprocessing
 import os
 import pickle
 import tempfile
@@ -21,11 +22,18 @@ from functools import cache
 from importlib import metadata
 from pathlib import Path
 
-import numpy as np
-
 PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
-# Modules whose code does not change what a run computes: drawing, viewing, grading.
-NOT_COMPUTING = ("figures.py", "sweeps.py", "__main__.py", "viz", "exercises")
+ROOT = Path(__file__).resolve().parents[1]  # the dimrig package
+# What does not change what a run computes, by its first part below ROOT: the figures
+# (drawing, the command line, this module), viewing, grading.
+NOT_COMPUTING = ("figures", "__main__.py", "viz", "exercises")
+# The process pool's start method, chosen rather than left to the platform: fork() in a
+# parent with threads may deadlock (Python 3.13 warns, 3.14 no longer defaults to it). Spawn:
+# each worker starts a fresh interpreter and imports the run's function by name (`_call` and
+# `Run` are module-level, so they pickle by reference). Measured on `--quick --only fig3` (6
+# runs, 2 workers, 3 times each): fork 3.8-4.1 s, spawn 4.9-5.3 s, forkserver 3.5-5.3 s; about
+# a second once per pool (one pool per `make figures`), the same on every platform.
+START = "spawn"
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,7 +84,14 @@ def _version(package):
 @cache
 def code_version():
     """A hash of the source of every dimrig module that computes results."""
-    root = Path(__file__).parent
+    return source_version(ROOT)
+
+
+def source_version(root):
+    """A hash of the source of every module below the folder `root` (a copy of dimrig) but
+    those in `NOT_COMPUTING`, which is matched against each path's first part below `root`:
+    a module name ("__main__.py") or a subpackage ("figures", "viz")."""
+    root = Path(root)
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         relative = path.relative_to(root)
@@ -143,7 +158,7 @@ def make_executor(spec="process", jobs=None):
     if spec == "serial" or (spec == "process" and jobs == 1):
         return SerialExecutor()
     if spec == "process":
-        return ProcessPoolExecutor(max_workers=jobs)
+        return ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context(START))
     if spec == "dask-local" or spec.startswith("dask://") or spec.startswith("tcp://"):
         try:
             from distributed import Client, LocalCluster
@@ -264,10 +279,3 @@ def _bar(total, label):
     except ImportError:  # tqdm comes with the book's extra; without it, no bar
         return _NoBar()
     return tqdm(total=total, desc=label, unit="run", leave=False)
-
-
-def spread(values):
-    """(median, low, high) over the first axis: the curves drawn over seeds. The median, not
-    the mean, so that one seed that sticks moves the line no more than any other."""
-    values = np.asarray(values, dtype=float)
-    return np.median(values, axis=0), values.min(axis=0), values.max(axis=0)

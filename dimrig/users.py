@@ -1,19 +1,90 @@
-"""A person at the controls of the user's grippers (Section V.C), with ipywidgets.
+"""The users of Sections V.C and V.D: who moves the user's grippers in `dimrig.run(..., user=)`.
 
-The paper's user moved two grippers with the mouse and the keyboard while the robot kept its
-half of the cloth symmetric. Here each button press holds a twist of one user gripper for a
-few iterations of Algorithm 3 (`dimrig.run`, so the robot answers as the user moves), and a
-"re-grasp" button performs the next re-grasp of the folding plan, both sides at once.
+A user has `n_grippers`, `done` and `twists(world)`, which gives the (U, 6) twists of its
+grippers each iteration and may re-grasp on the way. `ScriptedUser` follows a fixed plan (the
+figures' user); `WidgetUser` is a person at ipywidgets buttons (chapter 8), imported lazily so
+that this module needs only numpy. `regrasp` does one grasp or release step of a plan.
 """
 
 from itertools import groupby
 
 import numpy as np
 
-from ..experiments.cloth import REGRASPING, regrasp
-from ..loop import History, run
+from . import _checks
+from .loop import History, run
 
-AXES = {"x": 0, "y": 1, "z": 2}
+REGRASPING = ("grasp", "release")  # the plan steps that change the grasp
+
+
+def regrasp(world, kind, argument):
+    """Do a plan's ("grasp", {g: indices}) or ("release", [g, ...]) step on the world."""
+    if kind == "grasp":
+        for g, indices in argument.items():
+            world.grasp(g, indices)
+    else:
+        for g in argument:
+            world.release(g)
+
+
+class ScriptedUser:
+    """A user who follows a fixed plan, one step after another: the default user.
+
+    The plan is a list of steps:
+    ("move", positions) brings the user's grippers in straight lines to the (U, 3)
+    `positions`, each at most `speed` metres per iteration; ("wait", iterations) holds them
+    still; ("grasp", {g: indices}) puts world gripper g on those points, and
+    ("release", [g, ...]) opens grippers. Re-grasps name the robot's grippers too: as in the
+    paper, the person running the experiment places every gripper (Section V.C).
+    `log` records (iteration, step) as each step finishes; `done` once the plan is over.
+    """
+
+    def __init__(self, plan, n_grippers=2, speed=0.003):
+        self.plan = list(plan)
+        self.n_grippers = _checks.count(n_grippers, "n_grippers")
+        self.speed = _checks.positive(speed, "speed")
+        for step in self.plan:
+            if not (isinstance(step, tuple) and len(step) == 2):
+                raise ValueError(f"plan steps must be (kind, argument) pairs, got {step!r}")
+            if step[0] not in ("move", "wait", *REGRASPING):
+                raise ValueError(f"plan step kinds are move, wait, grasp, release: {step[0]!r}")
+        self.step = 0
+        self.iteration = 0
+        self.waited = 0
+        self.log = []
+
+    @property
+    def done(self):
+        return self.step >= len(self.plan)
+
+    def _finish(self):
+        self.log.append((self.iteration, self.step))
+        self.step += 1
+        self.waited = 0
+
+    def twists(self, world):
+        """This iteration's (U, 6) twists; grasps and releases happen on the way."""
+        twists = np.zeros((self.n_grippers, 6))
+        while not self.done:
+            kind, argument = self.plan[self.step]
+            if kind in REGRASPING:
+                regrasp(world, kind, argument)
+            elif kind == "wait":
+                if self.waited < argument:
+                    self.waited += 1
+                    break
+            else:
+                here = world.gripper_poses()[: self.n_grippers, :3, 3]
+                gap = np.asarray(argument, dtype=float) - here
+                length = np.linalg.norm(gap, axis=1, keepdims=True)
+                if length.max() > 1e-6:
+                    twists[:, :3] = gap * np.minimum(1.0, self.speed / np.maximum(length, 1e-12))
+                    break
+            self._finish()
+        self.iteration += 1
+        return twists
+
+
+AXES = {"x": 0, "y": 1, "z": 2}  # the buttons' translation axes
 
 
 class WidgetUser:
@@ -22,8 +93,9 @@ class WidgetUser:
     `plan` is a folding plan (`experiments.folding_plan`): its runs of grasp and release steps
     are the re-grasps, done one per press of "re-grasp"; its moves are left to the person.
     `press(gripper, twist)` is what a button does, and can be called from code (the tests and
-    the book's test mode do). `history` joins every press's History; `view`, a MeshcatView,
-    follows each press.
+    the book's test mode do). `history` joins every press's History; `view` (a
+    `dimrig.viz.scene.MeshcatView`, or anything with `update(points, poses)`) follows each
+    press. The buttons come from `widget()`, which imports ipywidgets when called.
     """
 
     def __init__(

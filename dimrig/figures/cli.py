@@ -1,0 +1,141 @@
+"""The command line of `python -m dimrig figures`: its options, the runs of the figures asked
+for, their drawing, and the index of the output folder (README.md)."""
+
+import argparse
+import sys
+from importlib import resources
+from pathlib import Path
+
+from . import FIGURES, sweeps
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """Bad arguments get one line of error and exit status 2, no usage dump."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _jobs(text):
+    try:
+        jobs = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if jobs < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {jobs}")
+    return jobs
+
+
+def _parse(argv):
+    parser = _OneLineParser(
+        prog="python -m dimrig figures", description="Regenerate the paper's figures."
+    )
+    parser.add_argument("--quick", action="store_true", help="short runs, for a first look")
+    parser.add_argument("--only", default=None, help="comma-separated figure names, e.g. fig3,fig7")
+    parser.add_argument("--out", default="figures", help="output folder (default: figures)")
+    parser.add_argument(
+        "--jobs", type=_jobs, default=None, help="parallel runs (default: one per core)"
+    )
+    parser.add_argument(
+        "--executor",
+        default="process",
+        help="serial, process (default), dask-local, or dask://host:port",
+    )
+    parser.add_argument("--force", action="store_true", help="recompute cached runs")
+    parser.add_argument(
+        "--cache", default=".cache/runs", help="where results are kept (default: .cache/runs)"
+    )
+    args = parser.parse_args(argv)
+    known = [figure.name for figure in FIGURES]
+    if args.only is None:
+        args.only = known
+    else:
+        args.only = [name.strip() for name in args.only.split(",") if name.strip()]
+        unknown = [name for name in args.only if name not in known]
+        if unknown or not args.only:
+            parser.error(
+                f"--only: unknown figure {', '.join(unknown) or '(none given)'}; "
+                f"choose from {', '.join(known)}"
+            )
+    return parser, args
+
+
+def differences():
+    """The fixed prose of the index's "Where ours differ from the paper's" (differences.md),
+    followed in the index by a line per figure computed from its runs."""
+    return resources.files(__package__).joinpath("differences.md").read_text(encoding="utf-8")
+
+
+def _index(made, quick, previous=""):
+    """The index of figures/: a row per figure, then where ours differ from the paper's, a
+    line per figure. A figure not made in this run keeps the row and the line an earlier run
+    wrote for it (in `previous`, the old index), so `--only` updates rows."""
+    earlier, earlier_differs = {}, {}
+    for line in previous.splitlines():
+        cells = line.split(" | ")
+        if line.startswith(("| fig", "| ext")) and len(cells) >= 3:
+            earlier[cells[0][2:]] = line
+        if line.startswith("- **") and "**: " in line:
+            earlier_differs[line[4 : line.index("**: ")]] = line
+    lines = [
+        "# The paper's figures, regenerated",
+        "",
+        "Written by `make figures` (`python -m dimrig figures`); do not edit by hand."
+        + (" These are the `--quick` versions: short runs." if quick else ""),
+        "",
+        "| figure | the paper's caption | ours | what ours shows |",
+        "| --- | --- | --- | --- |",
+    ]
+    differs = []
+    for figure in FIGURES:
+        if figure.name in made:
+            paths, shows, compared = made[figure.name]
+            status = ", ".join(f"`{Path(path).name}`" for path in paths) + f" | {shows}"
+            differs.append(f"- **{figure.name}**: {compared}")
+        elif figure.name in earlier:
+            lines.append(earlier[figure.name])
+            if figure.name in earlier_differs:
+                differs.append(earlier_differs[figure.name])
+            continue
+        else:
+            status = f"not made yet | made by {figure.made_by}; not requested in this run"
+        lines.append(f"| {figure.name} | {figure.caption} | {status} |")
+    return "\n".join(lines) + "\n\n" + differences() + "\n" + "\n".join(differs) + "\n"
+
+
+def main(argv=None):
+    parser, args = _parse(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only, no display: set once, before any figure is made
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    cache = sweeps.Cache(args.cache)
+    made, fresh = {}, set()  # fresh: runs computed in this invocation, forced only once
+    try:
+        executor = sweeps.make_executor(args.executor, args.jobs)
+    except sweeps.ExecutorError as error:
+        parser.error(str(error))
+    with executor:  # entered at once: nothing can fail between making it and closing it
+        for figure in FIGURES:
+            if figure.name not in args.only:
+                continue
+            results = sweeps.compute(
+                figure.runs(args.quick),
+                executor=executor,
+                cache=cache,
+                force=args.force,
+                fresh=fresh,
+                progress=figure.name,
+            )
+            made[figure.name] = figure.draw(out, args.quick, results)
+            print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name][0])}")
+    index = out / "README.md"
+    previous = index.read_text() if index.exists() else ""
+    index.write_text(_index(made, args.quick, previous))
+    print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,118 @@
+"""Figs. 5 and 7: the cloth spreading across the table (chapter 7): snapshots, and rho and
+the coverage against iteration for the sensor noise."""
+
+import numpy as np
+
+from ..scenes import TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
+from .output import bands, median_range, save
+from .runs import SEEDS, by_value, every_seed, spreading_run
+
+fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
+
+
+def _uncovered_far(history, covered=0.03):
+    """The fraction of the table's targets left uncovered at the end that lie in its far
+    quarter (y > 0.1 m), where the grippers are."""
+    from scipy.spatial import cKDTree
+
+    targets = table_targets()
+    distance, _ = cKDTree(history.points[-1]).query(targets)
+    uncovered = targets[distance > covered]
+    return float(np.mean(uncovered[:, 1] > TABLE_HALF / 2)) if len(uncovered) else 0.0
+
+
+def draw_fig5(out, quick, results):
+    """Fig. 5: snapshots of the cloth spreading across the table (the first seed), with lines
+    from table points to their closest cloth points, a replay page, and numbers over seeds."""
+    from ..experiments import table_clearance
+    from ..viz.scene import save_replay
+    from ..viz.snapshots import coverage_lines, snapshot_strip
+
+    history = results[0]
+    lines = coverage_lines(table_targets(), table=(TABLE_HALF, TABLE_TOP))
+    n = round(np.sqrt(history.points.shape[1]))
+    frames = sorted({round(f) for f in np.linspace(0, len(history) - 1, 5)})
+    fig = snapshot_strip(history, frames, grid=n, decorate=lines, azimuth=-120)
+    png = save(fig, out / "fig5-cloth-spreading.png")
+    data = out / "fig5-cloth-spreading.npz"
+    np.savez_compressed(
+        data,
+        errors=np.stack([h.errors for h in results]),
+        coverage=np.stack([h.coverage for h in results]),
+        commands=history.commands,
+    )
+    replay = save_replay(
+        out / "fig5-cloth-spreading-replay.html", history, every=4, boxes=[TABLE_BOX]
+    )
+    start = [h.coverage[0] for h in results]
+    end = [h.coverage[-1] for h in results]
+    # How far each gripper turned: the sum of its steps' rotation angles (|w| of each twist).
+    turned = np.degrees(np.linalg.norm(history.commands[:, :, 3:], axis=2).sum(axis=0))
+    far = [_uncovered_far(h) for h in results]
+    grippers_far = all(np.all(h.gripper_poses[-1, :, 1, 3] > TABLE_HALF / 2) for h in results)
+    shows = (
+        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, median (range) over "
+        f"{len(results)} seeds: {median_range(start, 0, 100)} % of the table covered at the "
+        f"start, {median_range(end, 0, 100)} % at the end (rho "
+        f"{median_range([h.errors[0] for h in results], 0)} -> "
+        f"{median_range([h.errors[-1] for h in results], 0)} m); the grippers stay at least "
+        f"{1000 * min(table_clearance(h).min() for h in results):.1f} mm from the table; each "
+        f"gripper pinches 2 x 2 nodes and turns through "
+        + " and ".join(f"{angle:.0f}" for angle in turned)
+        + f" degrees in all (the sum of its steps' rotation angles, seed {SEEDS[quick][0]})"
+    )
+    differs = (
+        f"the paper's cloth covered the table at low noise; ours, at the paper's k = 14 /m and "
+        f"no noise, covers {median_range(end, 0, 100)} % of it; of the targets left uncovered, "
+        f"{median_range(far, 0, 100)} % lie in the table's far quarter (y > {TABLE_HALF / 2} m)"
+        + (", where both grippers end in every seed" if grippers_far else "")
+    )
+    return [png, data, replay], shows, differs
+
+
+def _cloth_sigmas(quick):
+    return [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
+
+
+def fig7_runs(quick):
+    return [
+        spreading_run(quick, noise=s, seed=seed)
+        for s in _cloth_sigmas(quick)
+        for seed in SEEDS[quick]
+    ]
+
+
+def draw_fig7(out, quick, results):
+    """Fig. 7: cloth spreading, rho (and coverage) against iteration by noise level."""
+    sigmas, seeds = _cloth_sigmas(quick), SEEDS[quick]
+    curves = by_value(sigmas, results, seeds)
+    covered = np.array([100 * h.coverage for h in results]).reshape(len(sigmas), len(seeds), -1)
+    coverage = dict(zip(sigmas, covered, strict=True))
+    png, data = bands(
+        out,
+        "fig7-cloth-spreading-noise",
+        curves,
+        lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
+        extra=(coverage, "table covered (%)"),
+    )
+    finals = ", ".join(
+        f"{1000 * s:.0f} mm: {median_range(coverage[s][:, -1], 0)} %" for s in sigmas
+    )
+    # Diverged: ended with rho above where it started.
+    diverged = {s: int(np.sum(curves[s][:, -1] > curves[s][:, 0])) for s in sigmas}
+    shows = (
+        f"final coverage by noise level, median (range) over {len(seeds)} seeds: {finals}; "
+        f"runs that ended with rho above its start: "
+        + ", ".join(f"{1000 * s:.0f} mm: {diverged[s]}" for s in sigmas)
+    )
+    high = sigmas[-1]
+    medians = [np.median(coverage[s][:, -1]) for s in sigmas]
+    falling = bool(np.all(np.diff(medians) <= 0))
+    differs = (
+        f"the paper's cloth diverged at high noise; ours diverged (ended with rho above its "
+        f"start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; the median "
+        f"final coverage {'falls' if falling else 'does not fall steadily'} with noise, from "
+        f"{median_range(coverage[sigmas[0]][:, -1], 0)} % without it to "
+        f"{median_range(coverage[high][:, -1], 0)} % at {1000 * high:.0f} mm"
+    )
+    return [png, data], shows, differs

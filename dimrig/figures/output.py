@@ -1,0 +1,51 @@
+"""What the figures write: pictures, curves over seeds with their data, and the numbers of
+the index's sentences (medians over seeds, with their range)."""
+
+import numpy as np
+
+
+def save(fig, path, dpi=110):
+    """Write the matplotlib figure `fig` to `path` and close it; returns `path`."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def median_range(values, digits=1, scale=1.0):
+    """ "m (a-b)": the median over seeds and their range, for the index's sentences."""
+    values = scale * np.asarray(values, dtype=float)
+    return f"{np.median(values):.{digits}f} ({values.min():.{digits}f}-{values.max():.{digits}f})"
+
+
+def listed(values):
+    """ "4, 8, 12": numbers for a sentence, or "none"."""
+    return ", ".join(f"{value:g}" for value in values) or "none"
+
+
+def bands(out, name, curves, label, ylabel="rho (m)", extra=None):
+    """Median and range over seeds of each curve: `curves` maps a value to (seeds, T); a
+    second panel for `extra`, (curves, its axis label). Writes <name>.png and <name>.npz
+    into `out` and returns their paths."""
+    import matplotlib.pyplot as plt
+
+    from ..viz.curves import median_band
+
+    panels = [(curves, ylabel)] + ([extra] if extra else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 3.5), squeeze=False)
+    for ax, (series, axis_label) in zip(axes[0], panels, strict=True):
+        median_band(ax, series, label)
+        ax.set_xlabel("iteration")
+        ax.set_ylabel(axis_label)
+        ax.legend(fontsize=7, ncol=2)
+    seeds = len(next(iter(curves.values())))
+    fig.suptitle(f"median (line) and range (band) over {seeds} seeds", fontsize=9)
+    fig.tight_layout()
+    png = save(fig, out / f"{name}.png", dpi=120)
+    data = out / f"{name}.npz"
+    arrays = {"values": np.array(list(curves)), "errors": np.stack(list(curves.values()))}
+    if extra:
+        arrays["extra"] = np.stack(list(extra[0].values()))
+    np.savez_compressed(data, **arrays)
+    return png, data

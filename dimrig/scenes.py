@@ -1,0 +1,90 @@
+"""The paper's scenes as numbers: the cylinder, the table, the disc, and their targets.
+
+Lengths in metres. Section V gives the tasks; the sizes come from the authors' experiment
+code (book/notes.md, 'From the 2013 code'), converted from its Bullet units (1 unit = 5 cm).
+This module imports numpy only, so that the exercises and the figures can draw and check
+the scenes without a simulator; the worlds (`dimrig.worlds`) build them.
+"""
+
+import numpy as np
+
+# -- the rope experiment (Section V.A) --------------------------------------------------------
+
+CYLINDER_CENTER = (0.0, 0.25)  # 5 units beside the rope, which lies along x (book/notes.md)
+CYLINDER_RADIUS = 0.15  # 3 units
+CYLINDER_HEIGHT = 0.3  # 6 units
+CYLINDER = (*CYLINDER_CENTER, CYLINDER_RADIUS, CYLINDER_HEIGHT)  # (x, y, radius, height)
+ROPE_RADIUS = 0.01  # the radius of the rope's capsules, 0.2 units (book/notes.md)
+
+
+def cylinder_targets(
+    center=CYLINDER_CENTER,
+    radius=CYLINDER_RADIUS,
+    height=CYLINDER_HEIGHT,
+    step=0.3,
+    levels=30,
+    rope_radius=ROPE_RADIUS,
+):
+    """The cylinder's side (no caps) sampled every `step` radians around and at `levels`
+    heights, at the radius plus half the rope's radius (book/notes.md, 'From the 2013 code').
+
+    The targets of Section V.A's rope winding: 21 angles times 30 heights.
+
+    >>> targets = cylinder_targets()
+    >>> targets.shape
+    (630, 3)
+    >>> bool(np.allclose(np.hypot(targets[:, 0], targets[:, 1] - 0.25), 0.155))
+    True
+    """
+    angles = np.arange(0.0, 2 * np.pi, step)
+    heights = (np.arange(levels) + 0.5) * height / levels
+    a, h = np.meshgrid(angles, heights)
+    r = radius + rope_radius / 2
+    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
+
+
+# -- the cloth experiments (Section V.B) ------------------------------------------------------
+
+TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (book/notes.md, 'From the 2013 code')
+TABLE_TOP = 0.3  # the height of the table top
+TABLE = (0.0, 0.0, TABLE_HALF, TABLE_HALF, TABLE_TOP)  # (x, y, half width, half depth, top)
+TABLE_BOX = ((0.0, 0.0, TABLE_TOP / 2), (2 * TABLE_HALF, 2 * TABLE_HALF, TABLE_TOP))
+"""The table as a box standing on the floor, (centre, size), as the viewers draw boxes."""
+
+
+def table_targets(half=TABLE_HALF, top=TABLE_TOP, step=0.0125):
+    """The table top sampled every `step` metres (1.25 cm, book/notes.md): the spreading targets.
+
+    Section V.B's cloth spreading covers the table top: x and y from -half to +half, both
+    edges included, at the height of the top.
+
+    >>> targets = table_targets()
+    >>> targets.shape
+    (1089, 3)
+    >>> targets.min(axis=0).round(4).tolist(), targets.max(axis=0).round(4).tolist()
+    ([-0.2, -0.2, 0.3], [0.2, 0.2, 0.3])
+    """
+    xs = np.arange(-half, half + 1e-9, step)
+    x, y = np.meshgrid(xs, xs)
+    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top)]
+
+
+# -- the planar rope experiment (Section V.A in the plane, chapter 5) -------------------------
+
+DISC = (0.35, 0.2, 0.1)  # (x, y, radius): beside the rope, which lies along +x from 0
+
+
+def winding_targets(disc=DISC, step=0.3, offset=0.008):
+    """The disc's rim sampled every `step` radians, `offset` metres outside it (Section V.A
+    samples the cylinder's side at the radius plus half the rope's radius).
+
+    >>> winding_targets().shape
+    (21, 3)
+    """
+    x, y, radius = disc
+    angles = np.arange(0.0, 2 * np.pi, step)
+    return np.c_[
+        x + (radius + offset) * np.cos(angles),
+        y + (radius + offset) * np.sin(angles),
+        np.zeros(len(angles)),
+    ]

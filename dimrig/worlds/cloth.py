@@ -1,0 +1,127 @@
+"""A square cloth in pybullet's deformable world: a mass-spring soft body (Sections V.B-V.D;
+chapters 7-11)."""
+
+import os
+import tempfile
+
+import numpy as np
+import pybullet as p
+
+from .. import _checks
+from .bullet import BulletWorld, laid_at
+
+
+def _grid_obj(path, n, size):
+    """An n x n grid of vertices, `size` metres square at z = 0, as a triangle mesh file.
+
+    Each square is cut along its diagonal that points to the centre, so that the
+    mesh, and the cloth's springs, are mirror-symmetric about both midlines: a symmetry task
+    (Section V.C) then asks for a shape the cloth can take."""
+    xs = np.linspace(0.0, size, n)
+    with open(path, "w") as file:
+        for j in range(n):
+            for i in range(n):
+                file.write(f"v {xs[i]:.9f} {xs[j]:.9f} 0\n")
+        for j in range(n - 1):
+            for i in range(n - 1):
+                a = j * n + i + 1  # OBJ counts vertices from 1
+                b, c, d = a + 1, a + n + 1, a + n  # counter-clockwise around the square
+                if (2 * i + 1 < n - 1) == (2 * j + 1 < n - 1):
+                    file.write(f"f {a} {b} {c}\nf {a} {c} {d}\n")
+                else:
+                    file.write(f"f {a} {b} {d}\nf {b} {c} {d}\n")
+
+
+class BulletCloth(BulletWorld):
+    """A square cloth of n x n nodes, `size` metres wide, as a mass-spring soft body.
+
+    It is laid flat at height `height`, its corner node 0 at `corner` (x, y) moved by a
+    seeded Gaussian `jitter` (metres) if asked, row by row
+    along +x then +y (node j * n + i). `grasp` holds the node indices of each gripper
+    (default: the two corners of the first row). `table` is an optional box
+    (x, y, half width, half depth, height) standing on the floor. Soft bodies need
+    pybullet's deformable world; a 0.01 kg cloth goes unstable (book/notes.md, 'pybullet').
+
+    >>> with BulletCloth(n=5, size=0.2) as cloth:
+    ...     cloth.sense_points().shape, len(cloth.grasped)
+    ((25, 3), 2)
+    """
+
+    def __init__(
+        self,
+        n=20,
+        size=0.5,
+        grasp=None,
+        table=None,
+        seed=0,
+        *,
+        height=0.3,
+        corner=(0.0, 0.0),
+        jitter=0.0,
+        mass=0.2,
+        stiffness=40.0,
+        damping=0.1,
+        friction=0.5,
+        **options,
+    ):
+        self.n = _checks.count(n, "n", minimum=2)
+        self.size = _checks.positive(size, "size")
+        height = _checks.nonnegative(height, "height")
+        corner = _checks.finite_array(corner, "corner", (2,))
+        mass = _checks.positive(mass, "mass")
+        stiffness = _checks.positive(stiffness, "stiffness")
+        damping = _checks.nonnegative(damping, "damping")
+        friction = _checks.nonnegative(friction, "friction")
+        grasp = [[0], [self.n - 1]] if grasp is None else grasp
+        grasp = _checks.grasp_sets(grasp, self.n * self.n, "grasp")
+        if table is not None:
+            table = _checks.finite_array(table, "table", (5,))
+            if np.any(table[2:] <= 0):
+                raise ValueError("table must be (x, y, half width, half depth, height) > 0")
+        corner = laid_at(corner, seed, jitter)
+        super().__init__(deformable=True, **options)
+        self.seed = seed
+
+        xs = np.linspace(0.0, self.size, self.n)
+        x, y = np.meshgrid(xs, xs)
+        self.rest_points = np.c_[
+            corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(self.n * self.n, height)
+        ]
+        # Laid flat, the square is convex: its geodesic distances are the Euclidean ones
+        # (footnote 1), as in the lab's code. Paths along the grid lines would overstate the
+        # diagonals by up to sqrt(2), and so the stretch allowed off the grid's axes.
+        self.edges = None
+        with tempfile.TemporaryDirectory() as folder:
+            mesh = os.path.join(folder, "cloth.obj")
+            _grid_obj(mesh, self.n, self.size)
+            self.body = self._call(
+                p.loadSoftBody,
+                mesh,
+                basePosition=[corner[0], corner[1], height],
+                scale=1.0,
+                mass=mass,
+                useNeoHookean=0,
+                useBendingSprings=1,
+                useMassSpring=1,
+                springElasticStiffness=stiffness,
+                springDampingStiffness=damping,
+                springDampingAllDirections=1,
+                useSelfCollision=0,
+                frictionCoeff=friction,
+                useFaceContact=1,
+                collisionMargin=0.005,
+            )
+        if table is not None:
+            x, y, half_width, half_depth, top = table
+            self.add_box([x, y, top / 2], [half_width, half_depth, top / 2])
+        for indices in grasp:
+            self.grasp(len(self._grippers), indices)
+
+    def sense_points(self):
+        """(n * n, 3) node positions of the simulated mesh."""
+        _, vertices = self._call(p.getMeshData, self.body, -1, flags=p.MESH_DATA_SIMULATION_MESH)
+        return np.array(vertices)
+
+    def _attach(self, gripper, indices):
+        """Anchor each node to the gripper where it is."""
+        return [self._call(p.createSoftBodyAnchor, self.body, int(i), gripper, -1) for i in indices]
