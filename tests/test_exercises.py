@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+import types
 
 import numpy as np
 import pytest
@@ -97,12 +98,29 @@ def every_pair(points, D):
         return (E - D) / D
 
 
+def own(function):
+    """A function as a student would have typed it: the teacher's code in a new function object,
+    which the checkers do not take for the teacher's own (they block that one)."""
+    return types.FunctionType(
+        function.__code__, function.__globals__, function.__name__, function.__defaults__
+    )
+
+
+S = types.SimpleNamespace(
+    **{
+        name: own(value)
+        for name, value in vars(solutions).items()
+        if isinstance(value, types.FunctionType) and value.__module__ == solutions.__name__
+    }
+)
+
+
 CHECKS = [
     (
         exercises.check_rigidity,
-        solutions.rigidity,
+        S.rigidity,
         [
-            (transposed(solutions.rigidity), "transposed"),
+            (transposed(S.rigidity), "transposed"),
             (farthest_grasped, "closest one"),
             (growing, "exceed 1"),
             (broken, "raised KeyError"),
@@ -110,27 +128,27 @@ CHECKS = [
     ),
     (
         exercises.check_rotation_block,
-        solutions.rotation_block,
+        S.rotation_block,
         [
-            (flipped(solutions.rotation_block), "sign is flipped"),
-            (transposed(solutions.rotation_block), "transposed"),
+            (flipped(S.rotation_block), "sign is flipped"),
+            (transposed(S.rotation_block), "transposed"),
             (crossing_rows, "rows of R"),
-            (lambda R, r: "abc", "not an array of numbers"),
+            (lambda R, r: "abc", "returned text"),
         ],
     ),
     (
         exercises.check_stretching_correction,
-        solutions.stretching_correction,
+        S.stretching_correction,
         [
             (as_printed_in_the_paper, "misprint"),
-            (flipped(solutions.stretching_correction), "pushes the stretched pair apart"),
-            (lambda *args: 2 * solutions.stretching_correction(*args), "half of v"),
-            (transposed(solutions.stretching_correction), "transposed"),
+            (flipped(S.stretching_correction), "pushes the stretched pair apart"),
+            (lambda *args: 2 * S.stretching_correction(*args), "half of v"),
+            (transposed(S.stretching_correction), "transposed"),
         ],
     ),
     (
         exercises.check_null_space_projector,
-        solutions.null_space_projector,
+        S.null_space_projector,
         [
             (lambda J: np.linalg.pinv(J) @ J, "I - J+ J"),
             (lambda J: np.eye(6), "J_p @ N is not zero"),
@@ -139,57 +157,57 @@ CHECKS = [
     ),
     (
         exercises.check_coverage_desired,
-        solutions.coverage_desired,
+        S.coverage_desired,
         [
-            (flipped(solutions.coverage_desired), "target - point"),
-            (lambda p, t, c: solutions.coverage_desired(p, t, 0.0), "covered target"),
+            (flipped(S.coverage_desired), "target - point"),
+            (lambda p, t, c: S.coverage_desired(p, t, 0.0), "covered target"),
         ],
     ),
     (
         exercises.check_cylinder_targets,
-        solutions.cylinder_targets,
+        S.cylinder_targets,
         [
-            (lambda c, r, h: solutions.cylinder_targets(c, r - 0.005, h), "surface itself"),
-            (lambda c, r, h: solutions.cylinder_targets(c, r, h)[:300], "expected 630"),
-            (rows_mixed_up(solutions.cylinder_targets), "not where expected"),
+            (lambda c, r, h: S.cylinder_targets(c, r - 0.005, h), "surface itself"),
+            (lambda c, r, h: S.cylinder_targets(c, r, h)[:300], "expected 630"),
+            (rows_mixed_up(S.cylinder_targets), "not where expected"),
         ],
     ),
     (
         exercises.check_table_targets,
-        solutions.table_targets,
+        S.table_targets,
         [
             (without_far_edges, "far edges"),
-            (lambda h, t, s: solutions.table_targets(h, 0.0, s), "z = top"),
-            (lambda h, t, s: solutions.table_targets(h, t, s)[:40], "expected 81"),
-            (lambda h, t, s: solutions.table_targets(h, t, s) + [0.01, 0, 0], "not where"),
+            (lambda h, t, s: S.table_targets(h, 0.0, s), "z = top"),
+            (lambda h, t, s: S.table_targets(h, t, s)[:40], "expected 81"),
+            (lambda h, t, s: S.table_targets(h, t, s) + [0.01, 0, 0], "not where"),
         ],
     ),
     (
         exercises.check_reflection,
-        solutions.reflection,
+        S.reflection,
         [
             (projected_onto_the_plane, "projection"),
             (away_from_the_plane, "p - 2 d n, not p + 2 d n"),
             (through_the_origin, "through the origin"),
             (lambda p, c, n: p, "did not move"),
-            (transposed(solutions.reflection), "transposed"),
-            (lambda p, c, n: solutions.reflection(p, c, n) + 0.01, "its mirror image is"),
+            (transposed(S.reflection), "transposed"),
+            (lambda p, c, n: S.reflection(p, c, n) + 0.01, "from its mirror image"),
         ],
     ),
     (
         exercises.check_strain,
-        solutions.strain,
+        S.strain,
         [
             (absolute_stretch, "in metres"),
             (with_the_diagonal, "i == j"),
             (compression, "compression"),
             (every_pair, "one number"),
-            (lambda p, D: 0.3, "got 0.3"),
+            (lambda p, D: 0.3, "0.3 is not the largest"),
         ],
     ),
     (
         exercises.check_ucb1_normal_index,
-        solutions.ucb1_normal_index,
+        S.ucb1_normal_index,
         [
             (lambda s, q, p, n: s / p, "mean alone"),
             (lambda s, q, p, n: s / p + np.sqrt(2 * np.log(n) / p), "UCB1's bonus"),
@@ -202,7 +220,7 @@ CHECKS = [
     ),
     (
         exercises.check_finite_difference_column,
-        solutions.finite_difference_column,
+        S.finite_difference_column,
         [
             (lambda a, b, h: (a - b).ravel(), "divide by h"),
             (lambda a, b, h: ((a - b) / h).T.ravel(), "point by point"),
@@ -211,11 +229,11 @@ CHECKS = [
     ),
     (
         exercises.check_chained_jacobian,
-        solutions.chained_jacobian,
+        S.chained_jacobian,
         [
             (lambda Jo, Ja: Jo[:, :3] @ Ja[:3], "rotation columns"),
             (lambda Jo, Ja: Ja.T @ Jo.T, "transposed"),
-            (lambda Jo, Ja: Jo @ Ja * 2, "J_object @ J_arm"),
+            (lambda Jo, Ja: Jo @ Ja * 2, "not the product"),
         ],
     ),
 ]
@@ -240,3 +258,56 @@ def test_the_exercises_import_neither_a_simulator_nor_a_viewer():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
     )
     assert result.stdout.strip() == "[]", result.stdout + result.stderr
+
+
+ANY_CHECK = exercises.check_rigidity  # its answer takes (D, grasped, k)
+
+
+def test_an_answer_that_returns_the_library_function_is_told_to_write_its_own():
+    import dimrig
+
+    for answer in (dimrig.rigidity, lambda D, g, k: dimrig.rigidity(D, g, k), solutions.rigidity):
+        verdict = ANY_CHECK(answer)
+        assert not verdict.passed and "write your own" in str(verdict), verdict
+    assert dimrig.rigidity(np.zeros((1, 1)), [[0]], 1.0)[0, 0] == 1.0  # unblocked out here
+
+
+def test_answers_that_hang_crash_or_return_junk_get_a_sentence_not_a_traceback():
+    from dimrig.exercises import feedback
+
+    def endless(D, grasped, k):
+        while True:
+            pass
+
+    def changes_its_input(D, grasped, k):
+        grasped[0][0] = 5
+        return S.rigidity(D, grasped, k)
+
+    cases = [
+        (endless, "took longer than 0.5 s"),
+        (changes_its_input, "changed its second argument"),
+        (lambda D, g, k: None, "returned None"),
+        (lambda D, g, k: "w", "returned text"),
+        (lambda D, g, k: np.full((11, 2), np.nan), "NaN or inf"),
+        (lambda D, g, k: np.full((11, 2), np.inf), "NaN or inf"),
+        (lambda D, g, k: S.rigidity(D, g, k) + 0j, "complex"),
+        (lambda D, g, k: (x for x in range(3)), "generator"),
+        (lambda D, g, k: 1 / 0, "ZeroDivisionError"),
+    ]
+    saved = feedback.TIMEOUT
+    feedback.set_timeout(0.5)
+    try:
+        for answer, says in cases:
+            verdict = ANY_CHECK(answer)
+            assert not verdict.passed and verdict.points == 0, verdict
+            assert says in str(verdict), f"{answer}: {verdict}"
+    finally:
+        feedback.set_timeout(saved)
+    with pytest.raises(ValueError, match="seconds"):
+        feedback.set_timeout(0)
+
+
+def test_feedback_carries_points():
+    right, wrong = ANY_CHECK(S.rigidity), ANY_CHECK(lambda D, g, k: S.rigidity(D, g, k) * 0.5)
+    assert (right.points, right.max_points) == (1.0, 1.0)
+    assert (wrong.points, wrong.max_points) == (0.0, 1.0)

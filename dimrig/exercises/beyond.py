@@ -43,10 +43,14 @@ def check_ucb1_normal_index(function):
     ]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
+    worst = int(np.argmax(np.abs(result - expected)))
     return Feedback(
         exercise,
         False,
-        [f"expected {np.round(expected, 4).tolist()}, got {np.round(result, 4).tolist()}"],
+        [
+            f"arm {worst}'s index is off by {abs(result[worst] - expected[worst]):.3g}: check "
+            "its mean reward and the bonus term, with the spread of its rewards"
+        ],
     )
 
 
@@ -81,7 +85,11 @@ def check_finite_difference_column(function):
     ]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
-    return Feedback(exercise, False, ["expected ((after_nudge - after_still) / h).ravel()"])
+    return Feedback(
+        exercise,
+        False,
+        ["that is not the points' change between the two states divided by the nudge h"],
+    )
 
 
 def check_chained_jacobian(function):
@@ -111,4 +119,11 @@ def check_chained_jacobian(function):
                 "the gripper moves the points (rows 3-5 of the arm's Jacobian)"
             ],
         )
-    return Feedback(exercise, False, ["expected J_object @ J_arm"])
+    return Feedback(
+        exercise,
+        False,
+        [
+            "that is not the product of the two Jacobians in the order that maps joint "
+            "velocities to the points' motion"
+        ],
+    )

@@ -94,19 +94,18 @@ def check_reflection(function):
     messages = []
     if not np.allclose(_twice(function, result, plane_point, normal), points, atol=1e-9):
         messages.append("reflecting twice should give the points back, and does not")
+    worst = int(np.argmax(np.linalg.norm(result - expected, axis=1)))
     messages.append(
-        f"point 0, 0.25 m in front of the plane, went to {np.round(result[0], 3).tolist()}; "
-        f"its mirror image is {np.round(expected[0], 3).tolist()}"
+        f"point {worst} lands {np.linalg.norm(result[worst] - expected[worst]):.3g} m from its "
+        "mirror image"
     )
     return Feedback(exercise, False, messages)
 
 
 def _twice(function, reflected, plane_point, normal):
     """The reader's reflection applied to its own result (NaN if that fails)."""
-    try:
-        return np.asarray(function(reflected, plane_point, normal), dtype=float)
-    except Exception:  # the reader's code: its first call worked, the second is a bonus
-        return np.full_like(reflected, np.nan)
+    again, failure = call("", function, (reflected, plane_point, normal), like=reflected)
+    return np.full_like(reflected, np.nan) if failure is not None else again
 
 
 def check_strain(function):
@@ -119,7 +118,7 @@ def check_strain(function):
     points = np.c_[[0.0, 0.12, 0.17, 0.27], np.zeros(4), np.zeros(4)]
     expected = strain(points, D)
     with np.errstate(divide="ignore", invalid="ignore"):
-        result, failure = call(exercise, function, (points, D))
+        result, failure = call(exercise, function, (points, D), finite=False)
     if failure is not None:
         return failure
     if result.size != 1:
@@ -151,5 +150,8 @@ def check_strain(function):
             "value, measures compression; the strain is (E - D) / D, positive when stretched"
         )
     else:
-        message = f"the largest strain here is {expected:.3g}, got {value:.4g}"
+        message = (
+            f"{value:.4g} is not the largest (E_ij - D_ij) / D_ij over the pairs i < j: "
+            "compute it for every pair and take the largest"
+        )
     return Feedback(exercise, False, [message])

@@ -1,18 +1,41 @@
 """The feedback harness: a verdict that reads as advice, and the helpers every checker uses
-to call the reader's function, refuse a wrong shape, and name a recognised mistake."""
+to call the reader's function, refuse a wrong shape, and name a recognised mistake.
 
+The reader's function runs in a child process of its own (forked, where the system can fork),
+under a time limit (`TIMEOUT` seconds, `set_timeout` to change it): an endless loop, a crash
+of the interpreter or a huge allocation ends that process, not the notebook. While it runs, the
+library functions and teacher's solutions that the exercises ask the reader to write are out of
+order (`FORBIDDEN`): an answer that returns or wraps one is told to write its own.
+"""
+
+import copy
+import multiprocessing
+import pickle
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+TIMEOUT = 10.0  # seconds an answer may run
+
+
+def set_timeout(seconds):
+    """How long, in seconds, the checkers let an answer run before they give up on it."""
+    global TIMEOUT
+    seconds = float(seconds)
+    if not seconds > 0:
+        raise ValueError(f"seconds must be > 0, got {seconds}")
+    TIMEOUT = seconds
+
 
 @dataclass
 class Feedback:
-    """The verdict on one exercise: `passed`, and what the checker saw.
+    """The verdict on one exercise: `passed`, its points, and what the checker saw.
+
+    `points` out of `max_points`: all of them when the answer is right, none otherwise.
 
     >>> print(Feedback("an exercise", False, ["the sign is flipped"]))
-    an exercise: not yet
+    an exercise: not yet (0 of 1 points)
       - the sign is flipped
     >>> bool(Feedback("an exercise", True))
     True
@@ -21,9 +44,16 @@ class Feedback:
     exercise: str
     passed: bool
     messages: list = field(default_factory=list)
+    max_points: float = 1.0
+    points: float = None
+
+    def __post_init__(self):
+        if self.points is None:
+            self.points = self.max_points if self.passed else 0.0
 
     def __str__(self):
-        head = f"{self.exercise}: {'correct' if self.passed else 'not yet'}"
+        verdict = "correct" if self.passed else "not yet"
+        head = f"{self.exercise}: {verdict} ({self.points:g} of {self.max_points:g} points)"
         return "\n".join([head] + [f"  - {message}" for message in self.messages])
 
     __repr__ = __str__
@@ -32,37 +62,181 @@ class Feedback:
         return self.passed
 
 
-def call(exercise, function, args, like=None, hint=""):
+OUT_OF_ORDER = "dimrig.exercises: this function is out of order while an answer is checked"
+
+
+def _out_of_order(*args, **kwargs):
+    # Its code replaces a forbidden function's: it may use builtins and constants only.
+    raise RuntimeError("dimrig.exercises: this function is out of order while an answer is checked")
+
+
+def forbidden():
+    """The functions an answer may not call: the library's own versions of what the exercises
+    ask for, and the teacher's solutions."""
+    from .. import reference, scenes, stretching, tasks, tuning
+    from ..jacobian import rigidity, rigidity_unchecked
+    from . import solutions
+
+    library = [
+        rigidity,
+        rigidity_unchecked,
+        stretching.stretching_correction,
+        stretching.strain,
+        stretching.StretchLimits.correction,
+        stretching.StretchLimits.strain,
+        reference.stretching_correction,
+        tasks.Coverage.desired,
+        tasks.reflect,
+        scenes.cylinder_targets,
+        scenes.table_targets,
+        tuning.ucb1_normal_index,
+    ]
+    answers = [
+        value
+        for name, value in vars(solutions).items()
+        if callable(value)
+        and not name.startswith("_")
+        and getattr(value, "__module__", "") == solutions.__name__
+    ]
+    return library + answers
+
+
+def _same(before, after):
+    """Whether an argument is as it was: arrays element by element, containers item by item."""
+    if isinstance(before, np.ndarray) or isinstance(after, np.ndarray):
+        return np.shape(before) == np.shape(after) and np.array_equal(before, after, equal_nan=True)
+    if isinstance(before, (list, tuple)):
+        return (
+            isinstance(after, (list, tuple))
+            and len(before) == len(after)
+            and all(_same(a, b) for a, b in zip(before, after, strict=True))
+        )
+    if isinstance(before, dict):
+        return before.keys() == after.keys() and all(_same(before[k], after[k]) for k in before)
+    try:
+        return bool(before == after)
+    except Exception:
+        return True
+
+
+def _run(function, args):
+    """function(*args) with the forbidden functions out of order: ("returned", result,
+    changed) with the indices of the arguments it changed, or ("raised", text), or
+    ("forbidden",)."""
+    for blocked in forbidden():
+        blocked.__code__ = _out_of_order.__code__
+    before = copy.deepcopy(args)
+    try:
+        result = function(*args)
+    except Exception as error:  # the reader's code: any failure is feedback
+        if isinstance(error, RuntimeError) and error.args == (OUT_OF_ORDER,):
+            return ("forbidden",)
+        return ("raised", f"{type(error).__name__}: {error}")
+    changed = [i for i, (a, b) in enumerate(zip(before, args, strict=True)) if not _same(a, b)]
+    return ("returned", result, changed)
+
+
+def _child(connection, function, args):
+    outcome = _run(function, args)
+    try:
+        connection.send(outcome)
+    except Exception:  # a result that cannot travel (a generator, a lambda, ...)
+        kind = type(outcome[1]).__name__ if outcome[0] == "returned" else "?"
+        connection.send(("unsendable", kind))
+    connection.close()
+
+
+def run_answer(function, args, timeout=None):
+    """Run the reader's function(*args) in a child process under the time limit; the outcome
+    as `_run` gives it, or ("timeout",), or ("died", exitcode) when the process ended without
+    an answer (out of memory, a crash of the interpreter)."""
+    timeout = TIMEOUT if timeout is None else timeout
+    if "fork" not in multiprocessing.get_all_start_methods():
+        # No fork on this system: no time limit either, and the blocked functions are restored.
+        saved = {blocked: blocked.__code__ for blocked in forbidden()}
+        try:
+            return _run(function, args)
+        finally:
+            for blocked, code in saved.items():
+                blocked.__code__ = code
+    context = multiprocessing.get_context("fork")  # the function may be a notebook's closure
+    receive, send = context.Pipe(duplex=False)
+    process = context.Process(target=_child, args=(send, function, args), daemon=True)
+    process.start()
+    send.close()
+    try:
+        if not receive.poll(timeout):
+            return ("timeout",)
+        try:
+            return receive.recv()
+        except (EOFError, pickle.UnpicklingError):
+            process.join(1.0)
+            return ("died", process.exitcode)
+    finally:
+        if process.is_alive():
+            process.kill()
+        process.join(1.0)
+        receive.close()
+
+
+ARGUMENT_NAMES = "first second third fourth fifth sixth".split()
+
+
+def call(exercise, function, args, like=None, hint="", finite=True):
     """The reader's result as a float array, or the Feedback that explains why there is none.
 
-    With `like` (the expected answer), a result of another shape is refused too, and one of
-    the transposed shape is called so, with `hint` on the expected layout.
+    The function runs under `run_answer`. An answer that raises, takes longer than the time
+    limit, calls a forbidden function, changes its arguments, or returns None, text, complex
+    numbers, or (unless `finite=False`) NaN or inf, gets a sentence that says so. With `like`
+    (the expected answer), a result of another shape is refused too, and one of the
+    transposed shape is called so, with `hint` on the expected layout.
 
     >>> result, failure = call("demo", lambda: [[1, 2, 3]], (), np.zeros((3, 1)), "a column")
     >>> print(failure)
-    demo: not yet
+    demo: not yet (0 of 1 points)
       - the result has shape (1, 3), expected (3, 1): it looks transposed (a column)
     """
-    try:
-        result = function(*args)
-    except Exception as error:  # the reader's code: any failure is feedback, not a crash
-        return None, Feedback(
-            exercise, False, [f"your function raised {type(error).__name__}: {error}"]
+
+    def no(message):
+        return None, Feedback(exercise, False, [message])
+
+    outcome = run_answer(function, args)
+    if outcome[0] == "timeout":
+        return no(f"your function took longer than {TIMEOUT:g} s (an endless loop?)")
+    if outcome[0] == "died":
+        return no(f"your function ended its process (exit code {outcome[1]}): out of memory?")
+    if outcome[0] == "forbidden":
+        return no(
+            "your function calls the library's (or the teacher's) version of what this "
+            "exercise asks for: write your own"
         )
+    if outcome[0] == "raised":
+        return no(f"your function raised {outcome[1]}")
+    if outcome[0] == "unsendable":
+        return no(f"your function returned a {outcome[1]}, not an array of numbers")
+    _, result, changed = outcome
+    if changed:
+        which = ", ".join(ARGUMENT_NAMES[i] if i < len(ARGUMENT_NAMES) else str(i) for i in changed)
+        return no(f"your function changed its {which} argument: work on a copy (np.copy)")
+    if result is None:
+        return no("your function returned None: is a `return` missing?")
+    if isinstance(result, (str, bytes)):
+        return no(f"your function returned text ({type(result).__name__}), not numbers")
     try:
-        result = np.asarray(result, dtype=float)
+        array = np.asarray(result)
+        if np.iscomplexobj(array):
+            return no("your function returned complex numbers: the answer is real")
+        array = np.asarray(array, dtype=float)
     except (TypeError, ValueError):
-        return None, Feedback(
-            exercise,
-            False,
-            [f"your function returned {type(result).__name__}, not an array of numbers"],
-        )
-    if like is not None and result.shape != like.shape:
-        message = f"the result has shape {result.shape}, expected {like.shape}"
-        if result.shape == like.shape[::-1]:
+        return no(f"your function returned {type(result).__name__}, not an array of numbers")
+    if finite and not np.all(np.isfinite(array)):
+        return no("your function returned NaN or inf: look for a division by zero")
+    if like is not None and array.shape != like.shape:
+        message = f"the result has shape {array.shape}, expected {like.shape}"
+        if array.shape == like.shape[::-1]:
             message += f": it looks transposed ({hint})"
         return None, Feedback(exercise, False, [message])
-    return result, None
+    return array, None
 
 
 def grade(exercise, function, args, expected, praise, hint=""):

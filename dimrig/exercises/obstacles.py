@@ -71,4 +71,11 @@ def check_coverage_desired(function):
         messages.append(
             "point 2 is nearest to two targets: its displacement is the sum of both vectors"
         )
-    return Feedback(exercise, False, messages or [f"expected {expected.tolist()}"])
+    if not messages:
+        worst = int(np.argmax(np.linalg.norm(result - expected, axis=1)))
+        messages.append(
+            f"point {worst}'s displacement is off by "
+            f"{np.linalg.norm(result[worst] - expected[worst]):.3g} m: it is the sum of the "
+            "vectors to the uncovered targets it is nearest to"
+        )
+    return Feedback(exercise, False, messages)
