@@ -73,7 +73,7 @@ class ArmController:
     def step(self, points, gripper_poses, desired, closest=None):
         """(1, n) joint steps: the chained Eq. 10, joint limits, Eqs. 11-13, the clamp."""
         object_controller = self.controller
-        points, gripper_poses = object_controller._check_state(points, gripper_poses)
+        points, gripper_poses = object_controller.check_state(points, gripper_poses)
         desired = _checks.finite_array(desired, "desired", points.shape)
         moving = object_controller.moving
         J_arm_full = np.asarray(self.arm_jacobian(), dtype=float)

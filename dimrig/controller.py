@@ -108,7 +108,7 @@ class Controller:
 
     def jacobian(self, points, gripper_poses):
         """J~(q) of Eqs. 5-8 for this controller's D, grasp, k and options: (3P, 6G)."""
-        points, gripper_poses = self._check_state(points, gripper_poses)
+        points, gripper_poses = self.check_state(points, gripper_poses)
         return self.jacobian_unchecked(points, gripper_poses)
 
     def step(self, points, gripper_poses, desired, closest=None):
@@ -121,7 +121,7 @@ class Controller:
         lines 16-18, the step clamp to alpha. The result is what MoveToConfiguration adds
         to q_t (not subtracts: see `apply_twist`).
         """
-        points, gripper_poses = self._check_state(points, gripper_poses)
+        points, gripper_poses = self.check_state(points, gripper_poses)
         desired = _checks.finite_array(desired, "desired", points.shape)
         closest = self._check_closest(closest)
 
@@ -160,7 +160,8 @@ class Controller:
             self.rotation_scale,
         )
 
-    def _check_state(self, points, gripper_poses):
+    def check_state(self, points, gripper_poses):
+        """`points` and `gripper_poses` checked against this controller's D and grasp."""
         points = _checks.points(points)
         if len(points) != len(self.D):
             raise ValueError(f"points must have {len(self.D)} rows to match D, got {len(points)}")

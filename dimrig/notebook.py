@@ -21,4 +21,4 @@ def full_or_short(full, short):
 def replay_path(name):
     """Where a chapter writes its replay page `name`: beside the notebook when a person reads
     it (to open again later), in a fresh scratch folder when the tests run it."""
-    return Path(full_or_short(name, Path(tempfile.mkdtemp()) / name))
+    return Path(tempfile.mkdtemp()) / name if test_mode() else Path(name)

@@ -15,6 +15,12 @@ CYLINDER_RADIUS = 0.15  # 3 units
 CYLINDER_HEIGHT = 0.3  # 6 units
 CYLINDER = (*CYLINDER_CENTER, CYLINDER_RADIUS, CYLINDER_HEIGHT)  # (x, y, radius, height)
 ROPE_RADIUS = 0.01  # the radius of the rope's capsules, 0.2 units (book/notes.md)
+ROPE_START = (
+    -0.625,
+    0.0,
+)  # where the 1.25 m rope's first capsule lies: centred beside the cylinder
+ARM_BASE = (-0.25, -0.3)  # where chapter 12's arm stands, within reach of the rope's end
+FLOOR = ((-0.5, -0.5), (1.5, 0.7))  # the floor drawn under the rope: corner (x, y), size
 
 
 def cylinder_targets(

@@ -6,7 +6,7 @@ import pytest
 import dimrig
 from dimrig.arm import ArmController
 from dimrig.experiments import arm_winding
-from dimrig.scenes import CYLINDER
+from dimrig.scenes import ARM_BASE, CYLINDER, ROPE_START
 from dimrig.worlds.arm import ArmRope
 from tests.helpers import chain
 
@@ -84,7 +84,7 @@ def test_the_arm_starts_on_the_rope_and_refuses_bad_commands():
 
 
 def test_winding_with_the_arm_lowers_rho_within_the_joint_limits():
-    with ArmRope(cylinder=CYLINDER, start=(-0.625, 0.0), base=(-0.25, -0.3)) as world:
+    with ArmRope(cylinder=CYLINDER, start=ROPE_START, base=ARM_BASE) as world:
         history = arm_winding(iterations=60, world=world)
         # the commands themselves stay within the limits (the world would clip them)
         reached = np.array(world.joint_log[:-1]) + history.commands[:, 0]

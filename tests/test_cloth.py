@@ -7,17 +7,16 @@ import pytest
 import dimrig
 from dimrig import History
 from dimrig.experiments import (
-    ScriptedUser,
     cloth_spreading,
     collaborative_cloth,
     collaborative_folding,
     corner_patch,
     folding_plan,
-    regrasp,
     stretching_compensation,
     table_clearance,
 )
 from dimrig.tasks import Symmetry
+from dimrig.users import ScriptedUser, regrasp
 from tests.helpers import grid
 
 

@@ -150,7 +150,7 @@ CHECKS = [
         exercises.check_null_space_projector,
         S.null_space_projector,
         [
-            (lambda J: np.linalg.pinv(J) @ J, "I - J+ J"),
+            (lambda J: np.linalg.pinv(J) @ J, "that is J+ J"),
             (lambda J: np.eye(6), "J_p @ N is not zero"),
             (lambda J: np.eye(3), "6 x 6"),
         ],
@@ -159,7 +159,7 @@ CHECKS = [
         exercises.check_coverage_desired,
         S.coverage_desired,
         [
-            (flipped(S.coverage_desired), "target - point"),
+            (flipped(S.coverage_desired), "from the targets to the rope"),
             (lambda p, t, c: S.coverage_desired(p, t, 0.0), "covered target"),
         ],
     ),
@@ -169,7 +169,7 @@ CHECKS = [
         [
             (lambda c, r, h: S.cylinder_targets(c, r - 0.005, h), "surface itself"),
             (lambda c, r, h: S.cylinder_targets(c, r, h)[:300], "expected 630"),
-            (rows_mixed_up(S.cylinder_targets), "not where expected"),
+            (rows_mixed_up(S.cylinder_targets), "off the circle"),
         ],
     ),
     (
@@ -179,7 +179,7 @@ CHECKS = [
             (without_far_edges, "far edges"),
             (lambda h, t, s: S.table_targets(h, 0.0, s), "z = top"),
             (lambda h, t, s: S.table_targets(h, t, s)[:40], "expected 81"),
-            (lambda h, t, s: S.table_targets(h, t, s) + [0.01, 0, 0], "not where"),
+            (lambda h, t, s: S.table_targets(h, t, s) + [0.01, 0, 0], "off the table"),
         ],
     ),
     (

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from dimrig.experiments import rope_winding
-from dimrig.scenes import CYLINDER, cylinder_targets
+from dimrig.scenes import CYLINDER, FLOOR, cylinder_targets
 from dimrig.viz.scene import MeshcatView, save_replay
 
 CHROMIUM = shutil.which("chromium")
@@ -79,7 +79,7 @@ def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
         tmp_path / "replay.html",
         history,
         cylinders=[CYLINDER],
-        table=((-0.5, -0.5), (1.5, 0.7)),
+        table=FLOOR,
         targets=cylinder_targets(),
     )
     assert meshcat_servers() <= before, "the meshcat server was left running"

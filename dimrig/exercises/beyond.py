@@ -4,25 +4,58 @@ of the Jacobian, and the Jacobian chained through an arm."""
 import numpy as np
 
 from ..tuning import ucb1_normal_index
-from .feedback import Feedback, diagnose, grade
+from .feedback import Feedback, combine, diagnose, grade
+
+# each exercise's weight, by how much it asks
+UCB1_POINTS = 2
+COLUMN_POINTS = 1
+CHAIN_POINTS = 1
+
+
+def _arms():
+    """UCB1-Normal's cases: (sums, squares, plays, n, what the case is), from rewards drawn
+    at random, so that every arm's sample variance is that of real rewards."""
+    cases = [
+        (
+            np.array([2.0, 1.0, -0.5]),
+            np.array([2.5, 0.9, 0.4]),
+            np.array([4, 2, 3]),
+            9,
+            "three arms, 9 rounds",
+        )
+    ]
+    rng = np.random.default_rng(10)
+    for arms, most, what in (
+        (4, 4, "a few plays each"),
+        (5, 400, "hundreds of plays"),
+        (3, 2, "two plays each"),
+    ):
+        plays = rng.integers(2, most + 1, size=arms) if most > 2 else np.full(arms, 2)
+        rewards = [rng.normal(rng.uniform(-1, 1), rng.uniform(0.2, 1.5), size=k) for k in plays]
+        sums = np.array([r.sum() for r in rewards])
+        squares = np.array([(r**2).sum() for r in rewards])
+        n = int(plays.sum())
+        cases.append((sums, squares, plays, n, f"{arms} arms, {what}, n = {n}"))
+    return cases
 
 
 def check_ucb1_normal_index(function):
     """Chapter 10: `function(sums, squares, plays, n)` -> UCB1-Normal's index of each arm
-    (`dimrig.tuning.ucb1_normal_index`)."""
+    (`dimrig.tuning.ucb1_normal_index`), on several bandits, with few and many rounds."""
     exercise = "the UCB1-Normal index (chapter 10)"
-    sums = np.array([2.0, 1.0, -0.5])
-    squares = np.array([2.5, 0.9, 0.4])
-    plays = np.array([4, 2, 3])
-    n = 9
+    verdicts = [
+        (case, _one_index(exercise, function, sums, squares, plays, n))
+        for sums, squares, plays, n, case in _arms()
+    ]
+    return combine(
+        exercise, verdicts, "the mean plus a bonus that shrinks as an arm is played", UCB1_POINTS
+    )
+
+
+def _one_index(exercise, function, sums, squares, plays, n):
     expected = ucb1_normal_index(sums, squares, plays, n)
     done, result = grade(
-        exercise,
-        function,
-        (sums, squares, plays, n),
-        expected,
-        "the mean plus a bonus that shrinks as an arm is played",
-        "one per arm",
+        exercise, function, (sums, squares, plays, n), expected, "right", "one per arm"
     )
     if done is not None:
         return done
@@ -40,6 +73,10 @@ def check_ucb1_normal_index(function):
             mean + np.sqrt(2 * np.log(n) / plays),
             "that is UCB1's bonus, for rewards in [0, 1]; UCB1-Normal scales it by the spread",
         ),
+        (
+            mean + 16 * variance * np.log(n - 1) / plays,
+            "the bonus is a square root: it shrinks like 1 / sqrt(n_j)",
+        ),
     ]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
@@ -54,24 +91,38 @@ def check_ucb1_normal_index(function):
     )
 
 
+def _states():
+    """The finite difference's cases: (after_nudge, after_still, h, what the case is)."""
+    rng = np.random.default_rng(11)
+    still = rng.normal(size=(4, 3))
+    cases = [(still + rng.normal(scale=0.002, size=(4, 3)), still, 0.004, "4 points, h = 4 mm")]
+    rng = np.random.default_rng(111)
+    for count in (3, 7, 10):
+        h = float(rng.uniform(1e-4, 1e-2))
+        still = rng.normal(size=(count, 3))
+        nudged = still + rng.normal(scale=h, size=(count, 3))
+        cases.append((nudged, still, h, f"{count} points, h = {h:.2g}"))
+    return cases
+
+
 def check_finite_difference_column(function):
     """Chapter 11: `function(after_nudge, after_still, h)` -> column j of the (3P, 6G)
     finite-difference Jacobian: the points after a command of h along degree of freedom j,
-    less the points after a command of nothing, over h, laid out point by point."""
+    less the points after a command of nothing, over h, laid out point by point; on several
+    states and nudges."""
     exercise = "a finite-difference column (chapter 11)"
-    rng = np.random.default_rng(11)
-    still = rng.normal(size=(4, 3))
-    nudged = still + rng.normal(scale=0.002, size=(4, 3))
-    h = 0.004
-    expected = ((nudged - still) / h).ravel()
-    done, result = grade(
-        exercise,
-        function,
-        (nudged, still, h),
-        expected,
-        "(p(h e_j) - p(0)) / h, rows 3i..3i+2 for point i",
-        "rows 3i..3i+2",
+    verdicts = [
+        (case, _one_column(exercise, function, nudged, still, h))
+        for nudged, still, h, case in _states()
+    ]
+    return combine(
+        exercise, verdicts, "(p(h e_j) - p(0)) / h, rows 3i..3i+2 for point i", COLUMN_POINTS
     )
+
+
+def _one_column(exercise, function, nudged, still, h):
+    expected = ((nudged - still) / h).ravel()
+    done, result = grade(exercise, function, (nudged, still, h), expected, "right", "3P rows")
     if done is not None:
         return done
     diagnoses = [
@@ -82,6 +133,12 @@ def check_finite_difference_column(function):
             "ravel the (P, 3) array as it is, not its transpose",
         ),
         ((still - nudged).ravel() / h, "the sign is flipped: nudged minus still"),
+        (
+            ((nudged - still) / (2 * h)).ravel(),
+            "divide by h, the one nudge there was: 2h is for a central difference, which "
+            "nudges both ways",
+        ),
+        ((nudged - still).ravel() * h, "divide by h, do not multiply"),
     ]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
@@ -92,33 +149,59 @@ def check_finite_difference_column(function):
     )
 
 
+def _jacobians():
+    """The chained Jacobian's cases: (J_object, J_arm, what the case is)."""
+    rng = np.random.default_rng(12)
+    cases = [(rng.normal(size=(12, 6)), rng.normal(size=(6, 7)), "4 points, 7 joints")]
+    rng = np.random.default_rng(121)
+    for points, joints in ((2, 3), (6, 5), (3, 6)):
+        J_object = rng.normal(size=(3 * points, 6))
+        J_arm = rng.normal(size=(6, joints))
+        cases.append((J_object, J_arm, f"{points} points, {joints} joints"))
+    return cases
+
+
 def check_chained_jacobian(function):
     """Chapter 12: `function(J_object, J_arm)` -> the (3P, n) map from joint velocities to the
-    points' motion: the object's (3P, 6) Jacobian times the arm's (6, n)."""
+    points' motion: the object's (3P, 6) Jacobian times the arm's (6, n); on several objects
+    and arms."""
     exercise = "the chained Jacobian (chapter 12)"
-    rng = np.random.default_rng(12)
-    J_object = rng.normal(size=(12, 6))
-    J_arm = rng.normal(size=(6, 7))
-    expected = J_object @ J_arm
-    done, result = grade(
+    verdicts = [
+        (case, _one_chain(exercise, function, J_object, J_arm))
+        for J_object, J_arm, case in _jacobians()
+    ]
+    return combine(
         exercise,
-        function,
-        (J_object, J_arm),
-        expected,
+        verdicts,
         "points per joint = points per twist x twist per joint",
-        "(3P, n)",
+        CHAIN_POINTS,
     )
+
+
+def _one_chain(exercise, function, J_object, J_arm):
+    expected = J_object @ J_arm
+    done, result = grade(exercise, function, (J_object, J_arm), expected, "right", "(3P, n)")
     if done is not None:
         return done
-    if np.allclose(result, J_object[:, :3] @ J_arm[:3], atol=1e-9):
-        return Feedback(
-            exercise,
-            False,
-            [
-                "the rotation columns count too: each joint also turns the gripper, and turning "
-                "the gripper moves the points (rows 3-5 of the arm's Jacobian)"
-            ],
-        )
+    diagnoses = [
+        (
+            J_object[:, :3] @ J_arm[:3],
+            "the rotation columns count too: each joint also turns the gripper, and turning "
+            "the gripper moves the points (rows 3-5 of the arm's Jacobian)",
+        ),
+        (
+            J_object[:, 3:] @ J_arm[3:],
+            "the translation columns count too: each joint also moves the gripper along "
+            "(rows 0-2 of the arm's Jacobian)",
+        ),
+        (
+            J_object[:, :3] @ J_arm[3:] + J_object[:, 3:] @ J_arm[:3],
+            "the two halves of the twist are swapped: both Jacobians put translation first, "
+            "then rotation",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
     return Feedback(
         exercise,
         False,

@@ -6,67 +6,121 @@ import numpy as np
 from .. import geodesic_distances, strain
 from ..scenes import table_targets
 from ..tasks import reflect
-from .feedback import Feedback, call, diagnose, grade, same_points
+from .feedback import Feedback, call, combine, diagnose, grade, same_points
+
+# each exercise's weight, by how much it asks
+TABLE_POINTS = 2
+REFLECTION_POINTS = 2
+STRAIN_POINTS = 3
+
+# (half, top, step, what the case is): steps that divide the table and steps that do not
+TABLE_CASES = [
+    (0.2, 0.3, 0.05, "the chapter's table every 5 cm"),
+    (0.2, 0.3, 0.03, "a step of 3 cm, which does not divide the table"),
+    (0.2, 0.75, 0.07, "a higher table every 7 cm, which does not divide it"),
+    (0.25, 0.5, 0.025, "a larger table every 2.5 cm"),
+]
 
 
 def check_table_targets(function):
     """Chapter 7: `function(half, top, step)` -> the targets of Section V.B.
 
-    The square table top, x and y from -half to +half (both edges included) every `step`
-    metres, at the height of the top, as `dimrig.scenes.table_targets` makes them.
+    The square table top, x and y from -half every `step` metres up to +half (included when
+    the step reaches it, never beyond the table), at the height of the top, as
+    `dimrig.scenes.table_targets` makes them; tried on several tables and steps.
     """
     exercise = "table targets (Section V.B)"
-    half, top, step = 0.2, 0.3, 0.05
+    verdicts = [
+        (case, _one_table(exercise, function, half, top, step))
+        for half, top, step, case in TABLE_CASES
+    ]
+    return combine(exercise, verdicts, "edge to edge on every table top, every step", TABLE_POINTS)
+
+
+def _one_table(exercise, function, half, top, step):
     expected = table_targets(half, top, step)
-    done, result = same_points(
-        exercise,
-        function,
-        (half, top, step),
-        expected,
-        f"{len(expected)} targets, edge to edge, on the table top",
-    )
+    done, result = same_points(exercise, function, (half, top, step), expected, "right")
     if done is not None:
         return done
     messages = []
-    side = round(2 * half / step) + 1
-    if len(result) != len(expected):
-        messages.append(
-            f"{len(result)} targets, expected {len(expected)}: {side} x {side}, from -half "
-            f"to +half every step, both edges included"
-        )
-    if len(result) and np.all(result[:, :2].max(axis=0) < half - step / 2):
-        messages.append(
-            "the far edges x = +half and y = +half are missing: np.arange(a, b, step) stops "
-            "before b; go to half + step / 2, or use np.linspace(-half, half, n)"
-        )
     if len(result) and not np.allclose(result[:, 2], top, atol=1e-9):
         messages.append(
             "the targets must lie on the table top, at z = top: the cloth covers the top, "
             "not the floor"
+        )
+    if len(result) and np.any(np.abs(result[:, :2]) > half + 1e-9):
+        messages.append(
+            "some targets are off the table, past -half or +half; np.arange(-half, half + step, "
+            "step), for one, adds a row past the edge when the step does not divide the table: "
+            "stop at the last step that stays on it"
+        )
+    elif len(result) and np.all(result[:, :2].max(axis=0) < expected[:, :2].max() - step / 2):
+        messages.append(
+            "the far edges x = +half and y = +half are missing: np.arange(a, b, step) stops "
+            "before b; go a little past half (half + step / 2 is too far when the step does "
+            "not divide the table: a tiny margin such as 1e-9 is enough)"
+        )
+    if not messages and len(result):
+        xs = np.unique(np.round(result[:, 0], 9))
+        if len(xs) > 1 and not np.allclose(np.diff(xs), step, atol=1e-6):
+            messages.append(
+                "neighbouring targets are not `step` apart: start at -half and add the step "
+                "while you stay on the table; np.linspace spreads the points evenly, which "
+                "changes the spacing when the step does not divide the table"
+            )
+    if len(result) != len(expected):
+        side = int(np.sqrt(len(expected)))
+        messages.append(
+            f"{len(result)} targets, expected {len(expected)}: {side} x {side}, from -half "
+            "every step up to +half"
         )
     if not messages:
         messages.append("the targets are not where expected; compare with a plot of yours")
     return Feedback(exercise, False, messages)
 
 
-def check_reflection(function):
-    """Chapter 8: `function(points, plane_point, normal)` -> the points mirrored across the
-    plane through `plane_point` with unit `normal` (the GetTargets of Section V.C)."""
-    exercise = "reflection across the plane of symmetry (Section V.C)"
+def _planes():
+    """The reflection's cases: (points, plane_point, normal, what the case is)."""
     plane_point = np.array([0.1, -0.2, 0.8])
     normal = np.array([0.6, 0.0, 0.8])  # a unit normal, tilted so no axis is special
     rng = np.random.default_rng(3)
     points = plane_point + rng.normal(scale=0.3, size=(6, 3))
     points[0] = plane_point + 0.25 * normal  # one point straight in front of the plane
+    cases = [(points, plane_point, normal, "a tilted plane, one point straight in front")]
+    rng = np.random.default_rng(8)
+    for count, what in ((5, "a random plane"), (9, "another"), (4, "a third, far off")):
+        normal = rng.normal(size=3)
+        while np.min(np.abs(normal)) < 0.3 * np.linalg.norm(normal):  # along no axis
+            normal = rng.normal(size=3)
+        normal /= np.linalg.norm(normal)
+        plane_point = rng.uniform(-1.0, 1.0, size=3) * (3.0 if "far" in what else 1.0)
+        points = plane_point + rng.normal(scale=0.5, size=(count, 3))
+        cases.append((points, plane_point, normal, f"{what} (unit normal, {count} points)"))
+    return cases
+
+
+def check_reflection(function):
+    """Chapter 8: `function(points, plane_point, normal)` -> the points mirrored across the
+    plane through `plane_point` with unit `normal` (the GetTargets of Section V.C), on
+    several planes through no axis and off the origin."""
+    exercise = "reflection across the plane of symmetry (Section V.C)"
+    verdicts = [
+        (case, _one_reflection(exercise, function, points, plane_point, normal))
+        for points, plane_point, normal, case in _planes()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "each point moves twice its signed distance to the plane, against the normal",
+        REFLECTION_POINTS,
+    )
+
+
+def _one_reflection(exercise, function, points, plane_point, normal):
     side = (points - plane_point) @ normal
     expected = reflect(points, plane_point, normal)
     done, result = grade(
-        exercise,
-        function,
-        (points, plane_point, normal),
-        expected,
-        "each point moves twice its signed distance to the plane, against the normal",
-        "one row per point",
+        exercise, function, (points, plane_point, normal), expected, "right", "one row per point"
     )
     if done is not None:
         return done
@@ -75,7 +129,7 @@ def check_reflection(function):
         (
             projection,
             "your points land on the plane: that is the projection, one signed distance; "
-            "the mirror image goes twice as far, p - 2 d n",
+            "the mirror image goes twice as far, through the plane",
         ),
         (
             points + 2 * side[:, None] * normal,
@@ -88,6 +142,16 @@ def check_reflection(function):
             "(p - plane_point) . n",
         ),
         (points, "the points did not move"),
+        (
+            points * [-1.0, 1.0, 1.0],
+            "that mirrors across x = 0, the plane of the chapter's cloth: this plane goes "
+            "through plane_point, square to `normal`",
+        ),
+        (
+            2 * plane_point - points,
+            "that mirrors through the point plane_point, flipping every direction: only the "
+            "part of p - plane_point along the normal flips",
+        ),
     ]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
@@ -108,14 +172,39 @@ def _twice(function, reflected, plane_point, normal):
     return np.full_like(reflected, np.nan) if failure is not None else again
 
 
-def check_strain(function):
-    """Chapter 9: `function(points, D)` -> the largest (E_ij - D_ij) / D_ij over pairs i < j,
-    the strain of Section V.D (`dimrig.strain`)."""
-    exercise = "strain (Section V.D)"
+def _clouds():
+    """The strain's cases: (points, D, what the case is)."""
     rest = np.c_[[0.0, 0.1, 0.2, 0.3], np.zeros(4), np.zeros(4)]
-    D = geodesic_distances(rest)
     # the first link stretched by 20 %, the second squeezed to half its length
     points = np.c_[[0.0, 0.12, 0.17, 0.27], np.zeros(4), np.zeros(4)]
+    cases = [(points, geodesic_distances(rest), "a rope along x, one link stretched")]
+    rng = np.random.default_rng(9)
+    for count, (i, j), what in ((7, (0, 4), "a 3D cloud"), (9, (2, 7), "another 3D cloud")):
+        rest = rng.uniform(-0.1, 0.1, size=(count, 3))
+        middle = rest.mean(axis=0)
+        points = middle + 0.97 * (rest - middle) + rng.normal(scale=1e-3, size=(count, 3))
+        # pull i and j apart across x: the most stretched pair is neither neighbours nor along x
+        apart = np.cross(rest[j] - rest[i], [1.0, 0.0, 0.0])
+        apart *= 0.4 * np.linalg.norm(rest[j] - rest[i]) / np.linalg.norm(apart)
+        points[i] -= apart
+        points[j] += apart
+        cases.append((points, geodesic_distances(rest), f"{what} stretched between two points"))
+    rest = rng.uniform(-0.1, 0.1, size=(6, 3))
+    slack = rest.mean(axis=0) + 0.9 * (rest - rest.mean(axis=0))
+    slack += rng.normal(scale=1e-3, size=slack.shape)
+    cases.append((slack, geodesic_distances(rest), "a slack cloud, every pair shorter"))
+    return cases
+
+
+def check_strain(function):
+    """Chapter 9: `function(points, D)` -> the largest (E_ij - D_ij) / D_ij over pairs i < j,
+    the strain of Section V.D (`dimrig.strain`), on a rope, 3D clouds and a slack cloud."""
+    exercise = "strain (Section V.D)"
+    verdicts = [(case, _one_strain(exercise, function, points, D)) for points, D, case in _clouds()]
+    return combine(exercise, verdicts, "the largest relative stretch over all pairs", STRAIN_POINTS)
+
+
+def _one_strain(exercise, function, points, D):
     expected = strain(points, D)
     with np.errstate(divide="ignore", invalid="ignore"):
         result, failure = call(exercise, function, (points, D), finite=False)
@@ -129,29 +218,53 @@ def check_strain(function):
         )
     value = float(result.ravel()[0])
     if np.isclose(value, expected, atol=1e-9):
-        return Feedback(
-            exercise, True, ["the first link is 20 % longer than it may be: strain 0.2"]
-        )
+        return Feedback(exercise, True, ["right"])
     E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    along_x = np.abs(points[:, None, 0] - points[None, :, 0])
     i, j = np.triu_indices(len(points), k=1)
+    n = np.arange(len(points) - 1)
+    relative = (E[i, j] - D[i, j]) / D[i, j]
+    candidates = [
+        (
+            np.max(E[i, j] - D[i, j]),
+            "that is the largest stretch in metres, E - D; strain is relative: divide each "
+            "pair's stretch by its rest distance D_ij",
+        ),
+        (
+            np.max((D[i, j] - E[i, j]) / D[i, j]),
+            f"{value:.3g} is how much a pair is squeezed: (D - E) / D, or its absolute value, "
+            "measures compression; the strain is (E - D) / D, positive when stretched",
+        ),
+        (
+            np.max(np.abs(relative)),
+            "the absolute value counts squeezed pairs as stretched: keep the sign, the strain "
+            "is negative for a pair shorter than at rest",
+        ),
+        (
+            np.max((E[n, n + 1] - D[n, n + 1]) / D[n, n + 1]),
+            "that is the largest over neighbouring points (i, i + 1) only: the strain takes "
+            "every pair i < j, and here the most stretched pair is not neighbours",
+        ),
+        (
+            np.max((along_x[i, j] - D[i, j]) / D[i, j]),
+            "that measures the distances along x only: E_ij is the full 3D distance "
+            "between p_i and p_j",
+        ),
+        (
+            max(0.0, expected),
+            "every pair is shorter than at rest here, so the strain is negative: do not start "
+            "the search for the largest from 0 (start from -inf, or from the first pair)",
+        ),
+    ]
     if not np.isfinite(value):
         message = (
             f"the result is {value}: pairs with i == j have E = D = 0, and 0 / 0 is NaN; "
             "take the pairs i < j only (np.triu_indices(P, k=1))"
         )
-    elif np.isclose(value, np.max(E[i, j] - D[i, j]), atol=1e-9):
-        message = (
-            "that is the largest stretch in metres, E - D; strain is relative: divide each "
-            "pair's stretch by its rest distance D_ij"
-        )
-    elif np.isclose(value, np.max((D[i, j] - E[i, j]) / D[i, j]), atol=1e-9):
-        message = (
-            "0.5 is how much the second link is squeezed: (D - E) / D, or its absolute "
-            "value, measures compression; the strain is (E - D) / D, positive when stretched"
-        )
     else:
-        message = (
+        message = next(
+            (text for wrong, text in candidates if np.isclose(value, wrong, atol=1e-9)),
             f"{value:.4g} is not the largest (E_ij - D_ij) / D_ij over the pairs i < j: "
-            "compute it for every pair and take the largest"
+            "compute it for every pair and take the largest",
         )
     return Feedback(exercise, False, [message])

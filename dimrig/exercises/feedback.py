@@ -274,3 +274,24 @@ def same_points(exercise, function, args, expected, praise):
     ):
         return Feedback(exercise, True, [praise]), None
     return None, result
+
+
+def combine(exercise, verdicts, praise, max_points=1.0):
+    """One Feedback for an exercise checked on several cases: `verdicts` is a list of
+    (case description, Feedback) in the order tried. Partial credit: the share of cases
+    passed times `max_points`. It passes when every case does; the messages are those of the
+    first case that failed, named, so that the reader fixes one thing at a time.
+
+    >>> right, wrong = Feedback("x", True), Feedback("x", False, ["the sign is flipped"])
+    >>> print(combine("x", [("a point", right), ("3D", wrong)], "well done", max_points=2))
+    x: not yet (1 of 2 points)
+      - 1 of 2 cases right; 3D: the sign is flipped
+    """
+    passed = [verdict.passed for _, verdict in verdicts]
+    points = max_points * sum(passed) / len(verdicts)
+    if all(passed):
+        return Feedback(exercise, True, [praise], max_points=max_points, points=max_points)
+    case, failed = next((case, verdict) for case, verdict in verdicts if not verdict.passed)
+    head = f"{sum(passed)} of {len(verdicts)} cases right; {case}: "
+    messages = [head + failed.messages[0], *failed.messages[1:]] if failed.messages else [head]
+    return Feedback(exercise, False, messages, max_points=max_points, points=points)

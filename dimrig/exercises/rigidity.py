@@ -1,54 +1,145 @@
-"""Chapters 1 and 2: the rigidity of Eqs. 3-4 and the rotation block of Eq. 6."""
+"""Chapters 1 and 2: the rigidity of Eqs. 3-4 and the rotation block of Eq. 6.
+
+Each checker runs the answer on several cases (`_rigidity_cases`, `_rotation_cases`) and
+gives partial credit through `combine`: the share of cases right times the exercise's points.
+"""
+
+from types import SimpleNamespace
 
 import numpy as np
 
 from .. import geodesic_distances, rigidity
 from ..kinematics import pose_from
-from .feedback import Feedback, call, diagnose, grade
+from .feedback import Feedback, call, combine, diagnose, grade
+
+RIGIDITY_POINTS = 1.0  # Eqs. 3-4: a min over the grasped points and an exponential
+ROTATION_BLOCK_POINTS = 1.0  # Eq. 6: three cross products
 
 
-def check_rigidity(function):
-    """Chapter 1/2: `function(D, grasped, k)` -> (P, G) rigidities, Eqs. 3-4."""
-    exercise = "rigidity (Eqs. 3-4)"
-    rest = np.c_[np.linspace(0, 1, 11), np.zeros(11), np.zeros(11)]
-    D = geodesic_distances(rest)
-    grasped, k = [np.array([0, 1]), np.array([10])], 3.0
+def _rigidity_cases():
+    """The cases an answer to Eqs. 3-4 is tried on: description, rest points, D, grasped, k."""
+    rope = np.c_[np.linspace(0, 1, 11), np.zeros(11), np.zeros(11)]
+    rng = np.random.default_rng(2013)
+    cloud = rng.uniform(-0.5, 0.5, size=(15, 3))
+    chain = np.c_[np.arange(14), np.arange(1, 15)]  # a tangled rope: D runs along it
+    picked = rng.permutation(15)
+    sizes = [1, 2, 3]
+    starts = np.cumsum([0, *sizes])
+    cloud_grasped = [np.sort(picked[a : a + n]) for a, n in zip(starts, sizes, strict=False)]
+    cases = [
+        ("the straight rope, two grippers", rope, None, [np.array([0, 1]), np.array([10])], 3.0),
+        (
+            "a random 3D cloud, three grippers",
+            cloud,
+            chain,
+            cloud_grasped,
+            float(rng.uniform(1.0, 6.0)),
+        ),
+        ("k = 0", cloud, chain, cloud_grasped, 0.0),
+        ("a gripper holding every point", rope, None, [np.arange(11), np.array([4])], 2.0),
+    ]
+    return [
+        SimpleNamespace(
+            description=description,
+            points=points,
+            D=geodesic_distances(points, edges),
+            grasped=grasped,
+            k=k,
+        )
+        for description, points, edges, grasped, k in cases
+    ]
+
+
+def _rigidity_case(exercise, function, case):
+    D, grasped, k = case.D, case.grasped, case.k
     expected = rigidity(D, grasped, k)
     done, result = grade(
         exercise,
         function,
         (D, grasped, k),
         expected,
-        "w = exp(-k d) to the nearest grasped point, for every point and gripper",
+        "right",
         "one row per point, one column per gripper",
     )
     if done is not None:
         return done
-    messages = []
+
+    def per_gripper(distance):
+        return np.stack([np.exp(-k * distance(g)) for g in grasped], axis=1)
+
+    euclidean = np.linalg.norm(case.points[:, None] - case.points[None], axis=2)
+    diagnoses = [
+        (
+            per_gripper(lambda g: D[:, g].max(axis=1)),
+            "you used the farthest grasped point; Eq. 3 takes the closest one (argmin)",
+        ),
+        (
+            per_gripper(lambda g: D[:, g[0]]),
+            "you used the first point each gripper holds; Eq. 3 takes the grasped point "
+            "closest to point i, whichever it is",
+        ),
+        (
+            np.stack([np.exp(k * D[:, g].min(axis=1)) for g in grasped], axis=1),
+            "some w exceed 1: the exponent must be negative (rigidity falls with distance)",
+        ),
+        (
+            per_gripper(lambda g: euclidean[:, g].min(axis=1)),
+            "you measured straight-line distances between the points; Eq. 3 uses D, the "
+            "geodesic distance along the object",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
     if np.any(result > 1 + 1e-9):
-        messages.append("some w exceed 1: the exponent must be -k d (rigidity falls with distance)")
-    farthest = np.exp(-k * np.stack([D[:, g].max(axis=1) for g in grasped], axis=1))
-    if np.allclose(result, farthest, atol=1e-9):
-        messages.append("you used the farthest grasped point; Eq. 3 takes the closest one (argmin)")
-    if not np.allclose(result[[0, 1], 0], 1.0):
-        messages.append("grasped points must have w = 1 (they move rigidly with the gripper)")
-    if not messages:
-        worst = np.unravel_index(np.argmax(np.abs(result - expected)), expected.shape)
-        point, gripper = worst
-        nearest = D[point, grasped[gripper]].min()
-        messages.append(
-            f"w[{point}, {gripper}] is {result[worst]:.4g}, expected {expected[worst]:.4g}: "
-            f"point {point} is {nearest:.2f} m from the nearest point gripper {gripper} holds"
+        return Feedback(
+            exercise, False, ["some w exceed 1: rigidity is at most 1, on the grasped points"]
         )
-    return Feedback(exercise, False, messages)
+    held = [(c, g) for g, indices in enumerate(grasped) for c in indices]
+    if not all(np.isclose(result[c, g], 1.0, atol=1e-9) for c, g in held):
+        return Feedback(
+            exercise, False, ["grasped points must have w = 1 (they move rigidly with the gripper)"]
+        )
+    worst = np.unravel_index(np.argmax(np.abs(result - expected)), expected.shape)
+    point, gripper = (int(n) for n in worst)
+    return Feedback(
+        exercise,
+        False,
+        [
+            f"w[{point}, {gripper}] is off by {abs(result[worst] - expected[worst]):.3g}: point "
+            f"{point} is {D[point, grasped[gripper]].min():.2f} m (along D) from the nearest "
+            f"point gripper {gripper} holds"
+        ],
+    )
 
 
-def check_rotation_block(function):
-    """Chapter 2: `function(R, r)` -> the 3 x 3 block of Eq. 6, columns R[:, n] x r."""
-    exercise = "rotation block (Eq. 6)"
+def check_rigidity(function):
+    """Chapter 1/2: `function(D, grasped, k)` -> (P, G) rigidities, Eqs. 3-4."""
+    exercise = "rigidity (Eqs. 3-4)"
+    verdicts = [
+        (case.description, _rigidity_case(exercise, function, case)) for case in _rigidity_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "w = exp(-k d) to the nearest grasped point, for every point and gripper",
+        RIGIDITY_POINTS,
+    )
+
+
+def _rotation_cases():
+    """The cases an answer to Eq. 6 is tried on: description, R, r."""
     rng = np.random.default_rng(7)
-    R = pose_from(rng.normal(size=3))[:3, :3]
-    r = rng.normal(size=3)
+    rotations = [pose_from(rng.normal(size=3))[:3, :3] for _ in range(4)]
+    cases = [
+        (f"random rotation {n + 1} and lever arm", R, rng.normal(size=3) * rng.uniform(0.1, 2))
+        for n, R in enumerate(rotations[:3])
+    ]
+    cases.append(("a lever arm along the z axis", rotations[3], np.array([0.0, 0.0, 0.4])))
+    cases.append(("R = I, a lever arm along x", np.eye(3), np.array([0.25, 0.0, 0.0])))
+    return cases
+
+
+def _rotation_case(exercise, function, R, r):
     expected = np.column_stack([np.cross(R[:, n], r) for n in range(3)])
     result, failure = call(exercise, function, (R, r))
     if failure is not None:
@@ -56,22 +147,41 @@ def check_rotation_block(function):
     if result.shape != (3, 3):
         return Feedback(exercise, False, [f"the block must be 3 x 3, got shape {result.shape}"])
     if np.allclose(result, expected, atol=1e-9):
-        return Feedback(exercise, True, ["column n is R[:, n] x r, as Eq. 6 writes"])
+        return Feedback(exercise, True, ["right"])
     diagnoses = [
-        (-expected, "the sign is flipped: Eq. 6 has R[:, n] x r, not r x R[:, n]"),
+        (-expected, "the sign is flipped: mind the order of the cross product (a x b = -b x a)"),
         (expected.T, "the block is transposed: each cross product is a column, not a row"),
         (
             np.column_stack([np.cross(R[n], r) for n in range(3)]),
             "you crossed the rows of R; Eq. 6 uses its columns R[:, n], the gripper's axes",
         ),
+        (
+            np.column_stack([np.cross(R[n], r) for n in range(3)]).T,
+            "you crossed the rows of R and laid the products out as rows; Eq. 6 uses the "
+            "columns R[:, n], one product per column",
+        ),
     ]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
+    worst = np.unravel_index(np.argmax(np.abs(result - expected)), expected.shape)
+    row, column = (int(n) for n in worst)
     return Feedback(
         exercise,
         False,
         [
-            "not R[:, n] x r in column n; check it on R = I, "
-            "r = (1, 0, 0): the columns are 0, (0, 0, -1), (0, 1, 0)"
+            f"element [{row}, {column}] is off by {abs(result[worst] - expected[worst]):.3g}: "
+            f"column {column} is the cross product of the gripper's axis {column} with r"
         ],
+    )
+
+
+def check_rotation_block(function):
+    """Chapter 2: `function(R, r)` -> the 3 x 3 block of Eq. 6, columns R[:, n] x r."""
+    exercise = "rotation block (Eq. 6)"
+    verdicts = [
+        (description, _rotation_case(exercise, function, R, r))
+        for description, R, r in _rotation_cases()
+    ]
+    return combine(
+        exercise, verdicts, "column n is R[:, n] x r, as Eq. 6 writes", ROTATION_BLOCK_POINTS
     )

@@ -52,8 +52,8 @@ def cylinder_targets(center, radius, height):
 
 
 def table_targets(half, top, step):
-    count = round(2 * half / step) + 1  # both edges: -half and +half
-    xs = np.linspace(-half, half, count)
+    # every step from -half while on the table: both edges when the step divides the table
+    xs = np.arange(-half, half + 1e-9, step)
     return np.array([[x, y, top] for y in xs for x in xs])
 
 

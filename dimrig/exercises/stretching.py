@@ -1,57 +1,124 @@
-"""Chapter 3: the stretching correction of Algorithm 1, and its printed misprint."""
+"""Chapter 3: the stretching correction of Algorithm 1, and its printed misprint.
+
+The checker runs the answer on several cases (`_cases`) and gives partial credit through
+`combine`: the share of cases right times `STRETCHING_POINTS`.
+"""
 
 import numpy as np
 
 from .. import geodesic_distances, stretching_correction
-from .feedback import Feedback, grade
+from .feedback import Feedback, combine, diagnose, grade
+
+STRETCHING_POINTS = 3.0  # Algorithm 1: every pair, a threshold, a split correction
+
+
+def _cases():
+    """(description, points, D, lam) for each case the answer is tried on."""
+    rest = np.c_[np.linspace(0, 0.3, 4), np.zeros(4), np.zeros(4)]
+    line = rest.copy()
+    line[3, 0] += 0.05  # the last link stretched by 5 cm
+    line[0, 0] += 0.03  # the first link squeezed by 3 cm: slack, nothing to correct
+    rng = np.random.default_rng(3)
+    cloud_rest = rng.uniform(-0.3, 0.3, size=(7, 3))
+    cloud = cloud_rest + rng.normal(scale=0.03, size=(7, 3))
+    squeezed = cloud_rest.mean(axis=0) + 0.9 * (cloud_rest - cloud_rest.mean(axis=0))
+    return [
+        ("a straight rope, one link stretched", line, geodesic_distances(rest), 0.01),
+        ("a random 3D cloud", cloud, geodesic_distances(cloud_rest), 0.02),
+        ("nothing stretched", squeezed, geodesic_distances(cloud_rest), 0.02),
+    ]
+
+
+def _variant(points, D, lam, fires=None, along_x=False, unit=False, share=0.5, pairs=None):
+    """Algorithm 1 written with one of the usual mistakes, to recognise it in an answer."""
+    offsets = points[None, :, :] - points[:, None, :]  # [i, j] = p_j - p_i
+    lengths = np.abs(offsets[:, :, 0]) if along_x else np.linalg.norm(offsets, axis=2)
+    delta = lengths - D
+    fired = np.where((delta > lam) if fires is None else fires(delta, lam), delta, 0.0)
+    np.fill_diagonal(fired, 0.0)
+    if pairs is not None:
+        fired = fired * pairs(len(points))
+    if unit:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            offsets = np.nan_to_num(offsets / np.linalg.norm(offsets, axis=2)[:, :, None])
+    return share * np.einsum("ij,ijk->ik", fired, offsets)
+
+
+def _as_printed(points, D, lam):
+    """Algorithm 1 with its misprinted condition, Delta - lambda < 0."""
+    return _variant(points, D, lam, fires=lambda delta, lam: delta - lam < 0)
+
+
+def _neighbours(count):
+    return np.eye(count, k=1) + np.eye(count, k=-1)
+
+
+def _case(exercise, function, points, D, lam):
+    expected = stretching_correction(points, D, lam)
+    done, result = grade(
+        exercise, function, (points, D, lam), expected, "right", "one row per point"
+    )
+    if done is not None:
+        return done
+    diagnoses = [
+        (
+            _as_printed(points, D, lam),
+            "this is Algorithm 1 as printed: 'Delta - lambda < 0' fires on the pairs that "
+            "are not stretched (and pushes squeezed ones apart); it is a misprint",
+        ),
+        (
+            _variant(points, D, lam, fires=lambda delta, lam: delta > 0),
+            "pairs stretched by less than lambda were corrected too: lambda is the slack "
+            "allowed before a pair is pulled",
+        ),
+        (
+            -expected,
+            "the correction pushes the stretched pair apart: each point should move toward "
+            "the other",
+        ),
+        (2 * expected, "each point should get half of v, not all of it"),
+        (
+            _variant(points, D, lam, along_x=True),
+            "you measured the pairs along x only; E_ij is the Euclidean distance "
+            "between p_i and p_j, in 3D",
+        ),
+        (
+            _variant(points, D, lam, unit=True),
+            "you normalised the direction p_j - p_i; Algorithm 1 does not, so the pull grows "
+            "with the pair's length too",
+        ),
+        (
+            _variant(points, D, lam, pairs=_neighbours),
+            "only neighbouring points (j = i + 1) were compared; Algorithm 1 checks every "
+            "pair i < j",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    if not np.allclose(result.sum(axis=0), 0.0, atol=1e-9):
+        return Feedback(
+            exercise,
+            False,
+            [
+                "the corrections do not add up to zero: what point i gets from a pair, "
+                "point j must get with the opposite sign"
+            ],
+        )
+    worst = int(np.argmax(np.linalg.norm(result - expected, axis=1)))
+    error = np.linalg.norm(result[worst] - expected[worst])
+    return Feedback(exercise, False, [f"point {worst}'s correction is off by {error:.3g} m"])
 
 
 def check_stretching_correction(function):
     """Chapter 3: `function(points, D, lam)` -> (P, 3), Algorithm 1 with its condition fixed."""
     exercise = "stretching correction (Algorithm 1)"
-    rest = np.c_[np.linspace(0, 0.3, 4), np.zeros(4), np.zeros(4)]
-    D = geodesic_distances(rest)
-    points = rest.copy()
-    points[3, 0] += 0.05  # the last link stretched by 5 cm
-    points[0, 0] += 0.03  # the first link squeezed by 3 cm: slack, nothing to correct
-    lam = 0.01
-    expected = stretching_correction(points, D, lam)
-    done, result = grade(
+    verdicts = [
+        (description, _case(exercise, function, points, D, lam))
+        for description, points, D, lam in _cases()
+    ]
+    return combine(
         exercise,
-        function,
-        (points, D, lam),
-        expected,
+        verdicts,
         "only pairs stretched past lambda are pulled, each half of v toward the other",
-        "one row per point",
+        STRETCHING_POINTS,
     )
-    if done is not None:
-        return done
-    messages = []
-    if np.allclose(result, _as_printed(points, D, lam), atol=1e-9):
-        messages.append(
-            "this is Algorithm 1 as printed: 'Delta - lambda < 0' fires on the pairs that "
-            "are not stretched (and pushes squeezed ones apart); it is a misprint, fire on "
-            "Delta - lambda > 0"
-        )
-    if np.allclose(result, -expected, atol=1e-9):
-        messages.append(
-            "the correction pushes the stretched pair apart: point i moves by "
-            "+v/2 toward p_j, with v = Delta (p_j - p_i)"
-        )
-    if np.allclose(result, 2 * expected, atol=1e-9):
-        messages.append("each point should get half of v, not all of it")
-    if not messages:
-        messages.append(
-            f"point 3 moves by {np.round(result[3], 4).tolist()}, expected "
-            f"{np.round(expected[3], 4).tolist()}"
-        )
-    return Feedback(exercise, False, messages)
-
-
-def _as_printed(points, D, lam):
-    """Algorithm 1 with its misprinted condition, to recognise it in an answer."""
-    offsets = points[None, :, :] - points[:, None, :]  # [i, j] = p_j - p_i
-    delta = np.linalg.norm(offsets, axis=2) - D
-    fired = np.where(delta - lam < 0, delta, 0.0)
-    np.fill_diagonal(fired, 0.0)
-    return 0.5 * np.einsum("ij,ijk->ik", fired, offsets)

@@ -1,7 +1,6 @@
-"""The paper's experiments, one function each, lengths in metres."""
+"""The paper's experiments, one function each, lengths in metres, at the paper's full lengths
+by default. Their scenes and targets are in `dimrig.scenes`, their users in `dimrig.users`."""
 
-from ..scenes import cylinder_targets, table_targets, winding_targets
-from ..users import ScriptedUser, regrasp
 from .cloth import (
     cloth_spreading,
     collaborative_cloth,
@@ -18,25 +17,20 @@ from .planar import planar_winding, rigidity_profile
 from .rope import arm_winding, cylinder_clearance, rope_winding
 
 __all__ = [
-    "ScriptedUser",
     "arm_winding",
     "cloth_spreading",
     "collaborative_cloth",
     "collaborative_folding",
     "corner_patch",
     "cylinder_clearance",
-    "cylinder_targets",
     "finite_difference_jacobian",
     "finite_difference_study",
     "folding_plan",
     "planar_winding",
-    "regrasp",
     "rigidity_profile",
     "rope_winding",
     "stretching_compensation",
     "stretching_plan",
     "symmetry_recovery",
     "table_clearance",
-    "table_targets",
-    "winding_targets",
 ]

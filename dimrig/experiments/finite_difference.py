@@ -13,6 +13,7 @@ import time
 import numpy as np
 
 from .. import Controller
+from ..scenes import ROPE_START
 from ..worlds import BulletCloth, BulletRope
 
 
@@ -98,7 +99,7 @@ def prediction_errors(make_world, commands, command, sizes, controller):
 
 def rope_world():
     """The rope of `rope_winding`, without its cylinder: a fresh one each call."""
-    return BulletRope(start=(-0.625, 0.0))
+    return BulletRope(start=ROPE_START)
 
 
 def cloth_world(n=10):

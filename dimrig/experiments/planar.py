@@ -34,7 +34,7 @@ def planar_winding(
     return run(world, task, controller, iterations, noise=noise, seed=seed)
 
 
-def rigidity_profile(twist, steps, **world_options):
+def rigidity_profile(twist, steps=8, **world_options):
     """Drag a PlanarRope's held node by `steps` repeats of `twist` and measure, per node, the
     fraction of the gripper's motion it followed (Fig. 1, left; chapter 1).
 

@@ -5,13 +5,14 @@ import numpy as np
 from .. import Controller, run
 from ..arm import ArmController
 from ..scenes import (
+    ARM_BASE,
     CYLINDER,
     CYLINDER_CENTER,
     CYLINDER_HEIGHT,
     CYLINDER_RADIUS,
+    ROPE_START,
     cylinder_targets,
 )
-from ..scenes import ROPE_RADIUS as ROPE_RADIUS  # importable from here as before
 from ..tasks import Coverage
 from ..tuning import tuner
 from ..worlds import BulletRope
@@ -48,7 +49,7 @@ def rope_winding(
     """
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
-    with BulletRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), jitter=jitter) as world:
+    with BulletRope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
         tuning = tuner(k, seed)
         controller = Controller.for_world(
             world, k=tuning.k if tuning else k, lam=lam, beta=beta, alpha=alpha, rotation=False
@@ -81,7 +82,7 @@ def arm_winding(
     lam=0.005,
     beta=200.0,
     alpha=0.003,
-    base=(-0.25, -0.3),
+    base=ARM_BASE,
     world=None,
 ):
     """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12):
@@ -91,7 +92,7 @@ def arm_winding(
     task = Coverage(cylinder_targets(), covered=0.01)
     own = world is None
     if own:
-        world = ArmRope(cylinder=cylinder, seed=seed, start=(-0.625, 0.0), base=base)
+        world = ArmRope(cylinder=cylinder, seed=seed, start=ROPE_START, base=base)
     try:
         arm = ArmController.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
         return run(world, task, arm, iterations, seed=seed)

@@ -3,7 +3,7 @@ iteration for k, and for the sensor noise."""
 
 import numpy as np
 
-from ..scenes import CYLINDER, ROPE_RADIUS, cylinder_targets
+from ..scenes import CYLINDER, FLOOR, ROPE_RADIUS, cylinder_targets
 from .output import bands, listed, median_range, save
 from .runs import SEEDS, by_value, every_seed, rope_run
 
@@ -27,7 +27,7 @@ def draw_fig2(out, quick, results):
         history,
         every=2,
         cylinders=[CYLINDER],
-        table=((-0.5, -0.5), (1.5, 0.7)),
+        table=FLOOR,
         targets=cylinder_targets(),
     )
     start = [h.errors[0] for h in results]

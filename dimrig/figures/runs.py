@@ -16,8 +16,8 @@ ITERATIONS = {"rope_winding": (800, 40), "cloth_spreading": (400, 120)}  # full,
 
 
 def experiment_run(name, short, **kwargs):
-    """A Run of dimrig.experiments.<name>, its length spelled out so that the cache key holds
-    it (the book's test mode shortens runs whose length is left to the experiment)."""
+    """A Run of dimrig.experiments.<name> at the registry's own length for it (`ITERATIONS`,
+    full or `short`), spelled out so that the cache key holds it."""
     if name in ITERATIONS:
         kwargs["iterations"] = ITERATIONS[name][bool(short)]
     return sweeps.Run(f"dimrig.experiments:{name}", kwargs)

@@ -1,0 +1,242 @@
+"""Checkers tried on several cases: a right answer gets every point, a bank of wrong ones
+(including some that were right on the old single case) gets fewer, with a named message."""
+
+import numpy as np
+import pytest
+from test_exercises import S
+
+from dimrig import exercises
+
+# -- cylinder ----------------------------------------------------------------------------------
+
+
+def cylinder(center, radius, height, offset=0.005, levels=None, angle=np.cos):
+    """A cylinder's targets, with one knob per mistake."""
+    angles = np.arange(0.0, 2 * np.pi, 0.3)
+    z = (np.arange(30) + 0.5) * height / 30 if levels is None else levels(height)
+    a, h = np.meshgrid(angles, z)
+    r = radius + offset
+    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
+
+
+def in_degrees(center, radius, height):
+    """np.cos given the angles in degrees (0, 17.2, 34.4, ...)."""
+    angles = np.degrees(np.arange(0.0, 2 * np.pi, 0.3))
+    a, h = np.meshgrid(angles, (np.arange(30) + 0.5) * height / 30)
+    r = radius + 0.005
+    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
+
+
+CYLINDER_WRONG = [
+    (lambda c, r, h: cylinder(c, r, h, offset=0.0), "surface itself"),
+    (lambda c, r, h: cylinder(c, r, h)[:300], "expected 630"),
+    (lambda c, r, h: cylinder(c, r, h, levels=lambda H: np.linspace(0, H, 30)), "caps"),
+    (in_degrees, "radians"),
+    (  # a fixed 1 cm between levels: right on the old 0.3 m cylinder only
+        lambda c, r, h: cylinder(c, r, h, levels=lambda H: np.arange(0.005, H, 0.01)),
+        "expected 630",
+    ),
+    (  # 30 levels 1 cm apart: right on the old 0.3 m cylinder only
+        lambda c, r, h: cylinder(c, r, h, levels=lambda H: (np.arange(30) + 0.5) * 0.01),
+        "heights are off",
+    ),
+    (lambda c, r, h: cylinder((0.1, 0.2), r, h), "off the circle"),  # the old centre, always
+]
+
+
+# -- table -------------------------------------------------------------------------------------
+
+
+def table(half, top, step, stop=1e-9, z=None):
+    xs = np.arange(-half, half + stop, step)
+    x, y = np.meshgrid(xs, xs)
+    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top if z is None else z)]
+
+
+def table_by_linspace(half, top, step):
+    xs = np.linspace(-half, half, round(2 * half / step) + 1)
+    x, y = np.meshgrid(xs, xs)
+    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top)]
+
+
+TABLE_WRONG = [
+    (lambda h, t, s: table(h, t, s, z=0.0), "z = top"),
+    (lambda h, t, s: table(h, t, s, stop=-1e-9), "far edges"),  # np.arange(-h, h, s)
+    (lambda h, t, s: table(h, t, s, stop=s), "off the table"),  # right on the old case
+    (table_by_linspace, "not `step` apart"),  # right on the old case
+    (lambda h, t, s: table(h, t, s)[:40], "expected 81"),
+    (lambda h, t, s: table(h, t, s) + [0.01, 0, 0], "off the table"),
+    (lambda h, t, s: table(0.2, t, s), "targets, expected"),  # the old half, always
+]
+
+
+# -- reflection --------------------------------------------------------------------------------
+
+
+def reflection(points, plane_point, normal):
+    return points - 2 * ((points - plane_point) @ normal)[:, None] * normal
+
+
+REFLECTION_WRONG = [
+    (lambda p, c, n: p - ((p - c) @ n)[:, None] * n, "projection"),
+    (lambda p, c, n: p + 2 * ((p - c) @ n)[:, None] * n, "p - 2 d n, not p + 2 d n"),
+    (lambda p, c, n: p - 2 * (p @ n)[:, None] * n, "through the origin"),
+    (lambda p, c, n: p, "did not move"),
+    (lambda p, c, n: reflection(p, c, n).T, "transposed"),
+    (lambda p, c, n: p * [-1.0, 1.0, 1.0], "x = 0"),
+    (lambda p, c, n: 2 * c - p, "through the point"),
+    (lambda p, c, n: reflection(p, c, n) + 0.01, "from its mirror image"),
+    (  # the old case's plane, always: right on the old case only
+        lambda p, c, n: reflection(p, np.array([0.1, -0.2, 0.8]), np.array([0.6, 0.0, 0.8])),
+        "mirror image",
+    ),
+]
+
+
+# -- strain ------------------------------------------------------------------------------------
+
+
+def pairs(points, D):
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    i, j = np.triu_indices(len(points), k=1)
+    return E[i, j], D[i, j]
+
+
+def strain_neighbours_only(points, D):
+    n = np.arange(len(points) - 1)
+    E = np.linalg.norm(points[1:] - points[:-1], axis=1)
+    return np.max((E - D[n, n + 1]) / D[n, n + 1])
+
+
+def strain_along_x(points, D):
+    i, j = np.triu_indices(len(points), k=1)
+    return np.max((np.abs(points[i, 0] - points[j, 0]) - D[i, j]) / D[i, j])
+
+
+def strain_from_zero(points, D):
+    largest = 0.0
+    for e, d in zip(*pairs(points, D), strict=True):
+        largest = max(largest, (e - d) / d)
+    return largest
+
+
+def strain_with_the_diagonal(points, D):
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    return np.max((E - D) / D)  # 0 / 0 on the diagonal: NaN
+
+
+def strain_every_pair(points, D):
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    with np.errstate(invalid="ignore"):
+        return (E - D) / D
+
+
+STRAIN_WRONG = [
+    (lambda p, D: np.max(np.subtract(*pairs(p, D))), "in metres"),
+    (strain_with_the_diagonal, "i == j"),
+    (lambda p, D: np.max((lambda e, d: (d - e) / d)(*pairs(p, D))), "compression"),
+    (strain_every_pair, "one number"),
+    (strain_neighbours_only, "neighbouring"),  # right on the old case
+    (strain_along_x, "along x only"),  # right on the old case
+    (strain_from_zero, "do not start"),
+    (lambda p, D: np.max(np.abs((lambda e, d: (e - d) / d)(*pairs(p, D)))), "absolute"),
+    (lambda p, D: 0.3, "0.3 is not the largest"),
+]
+
+
+# -- UCB1-Normal -------------------------------------------------------------------------------
+
+
+def ucb1(s, q, p, n, log=lambda n: np.log(n - 1), factor=16.0, ddof=1):
+    mean = s / p
+    return mean + np.sqrt(factor * (q - p * mean**2) / (p - ddof) * log(n) / p)
+
+
+UCB1_WRONG = [
+    (lambda s, q, p, n: s / p, "mean alone"),
+    (lambda s, q, p, n: s / p + np.sqrt(2 * np.log(n) / p), "UCB1's bonus"),
+    (lambda s, q, p, n: ucb1(s, q, p, n, log=np.log), "ln(n - 1)"),
+    (lambda s, q, p, n: ucb1(s, q, p, n, factor=1.0), "factor 16"),
+    (lambda s, q, p, n: ucb1(s, q, p, n, ddof=0), "n_j - 1"),
+    (lambda s, q, p, n: np.zeros(2), "expected (3,)"),
+    (lambda s, q, p, n: ucb1(s, q, p, n) + 0.01, "off by 0.01"),
+]
+
+
+# -- finite difference and chained Jacobian ----------------------------------------------------
+
+COLUMN_WRONG = [
+    (lambda a, b, h: (a - b).ravel(), "divide by h"),
+    (lambda a, b, h: ((a - b) / h).T.ravel(), "point by point"),
+    (lambda a, b, h: ((b - a) / h).ravel(), "sign is flipped"),
+    (lambda a, b, h: ((a - b) / (2 * h)).ravel(), "central difference"),
+    (lambda a, b, h: (a - b) / h, "has shape"),
+    (lambda a, b, h: ((a - b) / 0.004).ravel(), "divided by the nudge"),  # the old h
+]
+
+CHAIN_WRONG = [
+    (lambda Jo, Ja: Jo[:, :3] @ Ja[:3], "rotation columns"),
+    (lambda Jo, Ja: Ja.T @ Jo.T, "transposed"),
+    (lambda Jo, Ja: Jo @ Ja * 2, "not the product"),
+    (lambda Jo, Ja: Jo[:, 3:] @ Ja[3:], "translation columns"),
+    (lambda Jo, Ja: Jo[:, :3] @ Ja[3:] + Jo[:, 3:] @ Ja[:3], "swapped"),
+    (lambda Jo, Ja: (Jo @ Ja)[:, :3], "has shape"),
+]
+
+
+BANK = [
+    (exercises.check_cylinder_targets, S.cylinder_targets, CYLINDER_WRONG),
+    (exercises.check_table_targets, table, TABLE_WRONG),
+    (exercises.check_reflection, S.reflection, REFLECTION_WRONG),
+    (exercises.check_strain, S.strain, STRAIN_WRONG),
+    (exercises.check_ucb1_normal_index, S.ucb1_normal_index, UCB1_WRONG),
+    (exercises.check_finite_difference_column, S.finite_difference_column, COLUMN_WRONG),
+    (exercises.check_chained_jacobian, S.chained_jacobian, CHAIN_WRONG),
+]
+IDS = [check.__name__ for check, _, _ in BANK]
+
+
+@pytest.mark.parametrize("check, right, wrongs", BANK, ids=IDS)
+def test_a_right_answer_gets_every_point_and_each_wrong_one_fewer(check, right, wrongs):
+    verdict = check(right)
+    assert verdict.passed and verdict.points == verdict.max_points, verdict
+    assert 1 <= verdict.max_points <= 3
+    assert len(wrongs) >= 5
+    for wrong, says in wrongs:
+        verdict = check(wrong)
+        assert not verdict.passed and verdict.points < verdict.max_points, verdict
+        assert says in str(verdict), f"{check.__name__}: expected {says!r} in\n{verdict}"
+        assert "cases right" in str(verdict)
+
+
+PASSED_THE_OLD_CASE = [
+    (exercises.check_strain, strain_neighbours_only),
+    (exercises.check_strain, strain_along_x),
+    (exercises.check_table_targets, lambda h, t, s: table(h, t, s, stop=s)),
+    (exercises.check_table_targets, table_by_linspace),
+    (exercises.check_reflection, REFLECTION_WRONG[-1][0]),
+    (exercises.check_cylinder_targets, CYLINDER_WRONG[-2][0]),
+    (exercises.check_finite_difference_column, COLUMN_WRONG[-1][0]),
+]
+
+
+@pytest.mark.parametrize("check, wrong", PASSED_THE_OLD_CASE)
+def test_answers_right_on_one_input_only_get_partial_credit(check, wrong):
+    """Right on the first case (the old single one), wrong on another: some points, not all."""
+    verdict = check(wrong)
+    assert not verdict.passed and 0 < verdict.points < verdict.max_points, verdict
+
+
+def test_the_table_follows_the_library_at_steps_that_do_not_divide_it():
+    from dimrig.scenes import table_targets
+
+    targets = table_targets(0.2, 0.3, 0.03)
+    assert len(targets) == 14 * 14 and targets[:, 0].max() <= 0.2
+    assert np.allclose(np.unique(targets[:, 0]), table(0.2, 0.3, 0.03)[:14, 0])
+
+
+def test_no_feedback_prints_the_expected_arrays():
+    for check, _, wrongs in BANK:
+        for wrong, _ in wrongs[:3]:
+            text = str(check(wrong))
+            assert "[[" not in text and "array(" not in text, text
