@@ -1,10 +1,17 @@
-"""`python -m dimrig figures ...`: the command line."""
+"""`python -m dimrig figures ...`, `python -m dimrig grade ...`: the command line."""
 
 import sys
 
 from .figures.cli import main as figures
 
-COMMANDS = {"figures": figures}
+
+def grade(argv):
+    from .grading import main
+
+    return main(argv)
+
+
+COMMANDS = {"figures": figures, "grade": grade}
 
 
 def main(argv=None):

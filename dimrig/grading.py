@@ -1,0 +1,396 @@
+"""`python -m dimrig grade NOTEBOOK...`: grade a class's notebooks with the chapters' checkers.
+
+Which exercises a submission has comes from `REGISTRY` (data here, never from the
+submission): its chapter is the leading number of the file's name (`01-alice.ipynb`,
+`3_bob.ipynb`); a name without one gets the chapter whose registered functions it defines
+(all of them, and only one chapter may match). From the code cells only these are kept,
+parsed with `ast` (lines starting with `%` or `!` are dropped first; a cell that still does
+not parse is skipped): top-level imports (except of `dimrig.exercises.solutions`), top-level
+assignments, read by the functions, of names whose values make no calls, and every top-level
+`def` (the registered functions and the reader's helpers; the last of a name wins), without its
+decorators. Other statements and printed output do not count.
+
+Each submission runs in a worker process of its own: cwd a scratch copy of its folder (other
+notebooks and files over 10 MB left out) inside a fresh temporary directory, HOME and TMPDIR
+in there, CPU-time and address-space limits, a wall limit that scales with `--timeout`. A
+worker that crashes or overruns gives 0 points to that submission only. This stops accidents
+(endless loops, huge allocations, relative paths); it is not a sandbox against a determined
+cheat (absolute paths, the network).
+"""
+
+import argparse
+import ast
+import csv
+import json
+import os
+import re
+import resource
+import secrets
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+# chapter -> [(exercise id, the function the reader defines, its checker, its points)]
+REGISTRY = {
+    1: [("01.1", "rigidity", "check_rigidity", 1.0)],
+    2: [("02.1", "rotation_block", "check_rotation_block", 1.0)],
+    3: [("03.1", "stretching_correction", "check_stretching_correction", 3.0)],
+    4: [("04.1", "null_space_projector", "check_null_space_projector", 1.0)],
+    5: [("05.1", "coverage_desired", "check_coverage_desired", 2.0)],
+    6: [("06.1", "cylinder_targets_by_hand", "check_cylinder_targets", 2.0)],
+    7: [("07.1", "table_targets_by_hand", "check_table_targets", 2.0)],
+    8: [("08.1", "reflection", "check_reflection", 2.0)],
+    9: [("09.1", "strain_by_hand", "check_strain", 3.0)],
+    10: [("10.1", "ucb1_index", "check_ucb1_normal_index", 2.0)],
+    11: [("11.1", "finite_difference_column", "check_finite_difference_column", 1.0)],
+    12: [("12.1", "chained_jacobian", "check_chained_jacobian", 1.0)],
+}
+
+COLUMNS = ["submission", "exercise", "points", "max_points", "feedback"]
+MEMORY_LIMIT = 4 * 2**30  # bytes of address space a worker may map
+BIG_FILE = 10 * 2**20  # files of the submission's folder larger than this are not copied
+SOLUTIONS = "dimrig.exercises.solutions"
+ROOT = str(Path(__file__).resolve().parent.parent)  # the folder that holds `dimrig`
+
+
+class NotGradable(Exception):
+    """A submission that gets one error row: unreadable, not a notebook, unknown chapter."""
+
+
+def _cells(notebook):
+    """The code cells' sources, magics and shell lines dropped."""
+    if not isinstance(notebook, dict) or not isinstance(notebook.get("cells"), list):
+        raise NotGradable("not a notebook (no list of cells)")
+    for cell in notebook["cells"]:
+        if not isinstance(cell, dict) or cell.get("cell_type") != "code":
+            continue
+        source = cell.get("source", "")
+        source = "".join(source) if isinstance(source, list) else str(source)
+        lines = [line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))]
+        yield "\n".join(lines)
+
+
+def _is_solutions(module):
+    return module == SOLUTIONS or module.startswith(SOLUTIONS + ".")
+
+
+def _keep_import(node):
+    """The import without its aliases of the teacher's solutions, or None."""
+    if isinstance(node, ast.Import):
+        node.names = [a for a in node.names if not _is_solutions(a.name)]
+    else:
+        if node.level or _is_solutions(node.module or ""):
+            return None
+        if node.module == "dimrig.exercises":
+            node.names = [a for a in node.names if a.name not in ("solutions", "*")]
+    return node if node.names else None
+
+
+def _calls_nothing(assignment):
+    """Whether an assignment's value is constant: names, attributes, literals; no calls."""
+    if getattr(assignment, "value", None) is None:
+        return False
+    allowed = (ast.Constant, ast.Name, ast.Attribute, ast.Subscript, ast.BinOp, ast.UnaryOp)
+    allowed += (ast.Tuple, ast.List, ast.Dict, ast.Set, ast.Slice, ast.Load, ast.Store)
+    allowed += (ast.operator, ast.unaryop)
+    return all(isinstance(n, allowed) for n in ast.walk(assignment.value))
+
+
+def extract(notebook, names):
+    """(source of the kept statements, names of the functions defined, cells that did not
+    parse) from a notebook given as a dict."""
+    kept, defined, broken = [], set(), 0
+    for source in _cells(notebook):
+        try:
+            tree = ast.parse(source)
+        except (SyntaxError, ValueError):
+            broken += 1
+            continue
+        for node in tree.body:
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                node = _keep_import(node)
+            elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                node.decorator_list = []  # a definition runs nothing: helpers are kept too
+                if node.name in names:
+                    defined.add(node.name)
+            elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                if not all(isinstance(t, ast.Name) for t in targets) or not _calls_nothing(node):
+                    continue
+            else:
+                continue
+            if node is not None:
+                kept.append(node)
+    # only the constants the functions read, and the constants those read
+    constants = [n for n in kept if isinstance(n, (ast.Assign, ast.AnnAssign))]
+    reads = [{n.id for n in ast.walk(node) if isinstance(n, ast.Name)} for node in kept]
+    used = set().union(*(r for node, r in zip(kept, reads, strict=True) if node not in constants))
+    grown = True
+    while grown:
+        grown = False
+        for node in constants:
+            more = {n.id for n in ast.walk(node.value) if isinstance(n, ast.Name)}
+            if _assigns(node) & used and not more <= used:
+                used, grown = used | more, True
+    kept = [n for n in kept if n not in constants or _assigns(n) & used]
+    return "\n\n".join(ast.unparse(n) for n in kept) + "\n", defined, broken
+
+
+def _assigns(node):
+    targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+    return {t.id for t in targets}
+
+
+def chapter_of(path, defined_names):
+    """The submission's chapter: its file name's leading number, else the one chapter whose
+    registered functions it all defines."""
+    match = re.match(r"(\d+)(?!\d)", Path(path).name)
+    if match and int(match.group(1)) in REGISTRY:
+        return int(match.group(1))
+    fits = [
+        chapter
+        for chapter, entries in REGISTRY.items()
+        if all(name in defined_names for _, name, _, _ in entries)
+    ]
+    if len(fits) == 1:
+        return fits[0]
+    if match:
+        raise NotGradable(f"no checked exercises in chapter {match.group(1)}")
+    raise NotGradable("unknown chapter: name the file NN-....ipynb after its chapter")
+
+
+def _limits(cpu_seconds):
+    def apply():
+        resource.setrlimit(resource.RLIMIT_CPU, (cpu_seconds, cpu_seconds + 5))
+        try:
+            resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+        except (ValueError, OSError):
+            pass  # a system that cannot lower it
+
+    return apply
+
+
+def _scratch_copy(folder, submission, into):
+    """A copy of the submission's folder: the submission, its data files (no other notebook,
+    nothing larger than BIG_FILE), its subfolders left out."""
+    work = Path(into) / "work"
+    work.mkdir()
+    for item in Path(folder).iterdir():
+        if item.is_file() and not item.is_symlink():
+            if item.suffix == ".ipynb" and item.name != submission.name:
+                continue
+            if item.stat().st_size <= BIG_FILE:
+                shutil.copy(item, work / item.name)
+    return work
+
+
+def _wall_limit(timeout, exercises):
+    return 60.0 + 15.0 * timeout * len(exercises)
+
+
+def _run_worker(path, code, entries, timeout):
+    """The worker's results: {exercise id: (points, max_points, messages)}, or a reason."""
+    with tempfile.TemporaryDirectory(prefix="dimrig-grade-") as scratch:
+        work = _scratch_copy(path.parent, path, scratch)
+        (Path(scratch) / "tmp").mkdir()
+        spec = {"code": code, "entries": entries, "timeout": timeout}
+        spec_file = Path(scratch) / "spec.json"
+        spec_file.write_text(json.dumps(spec))
+        token = secrets.token_hex(16)
+        env = {
+            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+            "HOME": scratch,
+            "TMPDIR": str(Path(scratch) / "tmp"),
+            "MPLBACKEND": "Agg",
+            "OMP_NUM_THREADS": "1",
+            "OPENBLAS_NUM_THREADS": "1",
+            "MKL_NUM_THREADS": "1",
+        }
+        wall = _wall_limit(timeout, entries)
+        boot = (
+            "import os, sys; sys.path[:] = [p for p in sys.path if p not in ('', os.getcwd())];"
+            f" sys.path.insert(0, {ROOT!r}); from dimrig.grading import worker;"
+            " sys.exit(worker(sys.argv[1]))"
+        )
+        process = subprocess.Popen(
+            [sys.executable, "-I", "-c", boot, str(spec_file)],
+            cwd=work,
+            env=env,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            preexec_fn=_limits(int(wall) + 1),
+            start_new_session=True,
+        )
+        try:
+            out, err = process.communicate((token + "\n").encode(), timeout=wall)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.communicate()
+            return f"the grading took longer than {wall:g} s and was stopped"
+        finally:
+            try:
+                os.killpg(process.pid, signal.SIGKILL)  # the checker's children, if any
+            except (ProcessLookupError, PermissionError):
+                pass
+        for line in reversed(out.decode(errors="replace").splitlines()):
+            if line.startswith(token + " "):
+                return json.loads(line[len(token) + 1 :])
+        last = err.decode(errors="replace").strip().splitlines()
+        reason = last[-1] if last else f"exit code {process.returncode}"
+        return f"the grading process ended without results ({reason[:200]})"
+
+
+def grade_submission(path, timeout=10.0):
+    """The rows of one submission: one per checked exercise, or one error row."""
+    path = Path(path)
+    try:
+        try:
+            notebook = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError) as error:
+            raise NotGradable(f"unreadable: {error}") from None
+        except json.JSONDecodeError:
+            raise NotGradable("not a notebook (not JSON)") from None
+        every = {name for entries in REGISTRY.values() for _, name, _, _ in entries}
+        chapter = chapter_of(path, extract(notebook, every)[1])
+    except NotGradable as error:
+        return [_row(path, "-", 0.0, 0.0, [f"not graded: {error}"])]
+    entries = REGISTRY[chapter]
+    code, defined, broken = extract(notebook, {name for _, name, _, _ in entries})
+    results = _run_worker(path, code, entries, timeout)
+    rows = []
+    for exercise, name, _, points in entries:
+        if isinstance(results, str):
+            rows.append(_row(path, exercise, 0.0, points, [results]))
+            continue
+        got, max_points, messages = results[exercise]
+        if name not in defined and broken:
+            messages = [*messages, f"{broken} code cell(s) could not be parsed"]
+        rows.append(_row(path, exercise, got, max_points, messages))
+    return rows
+
+
+def _grade_or_say_why(path, timeout):
+    try:
+        return grade_submission(path, timeout)
+    except Exception as error:  # a failure of the grader on this one: the others go on
+        return [_row(path, "-", 0.0, 0.0, [f"not graded: {type(error).__name__}: {error}"])]
+
+
+def _row(path, exercise, points, max_points, messages):
+    text = " | ".join(" ".join(str(m).split()) for m in messages)
+    return dict(
+        submission=str(path), exercise=exercise, points=points, max_points=max_points, feedback=text
+    )
+
+
+def worker(spec_file):
+    """In the worker process: run the kept code, check each function, print the results."""
+    token = sys.stdin.readline().strip()
+    private = os.fdopen(os.dup(1), "w")
+    os.dup2(2, 1)  # whatever the submission prints goes to stderr
+    sys.stdout = sys.stderr
+    spec = json.loads(Path(spec_file).read_text())
+    from dimrig import exercises
+    from dimrig.exercises import feedback
+
+    feedback.set_timeout(spec["timeout"])
+    namespace = {"__name__": "__submission__"}
+    notes = []
+    for node in ast.parse(spec["code"]).body:
+        try:
+            exec(compile(ast.Module([node], []), "<submission>", "exec"), namespace)
+        except BaseException as error:  # the submission's code: a failed import is a note
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                notes.append(f"`{ast.unparse(node)[:60]}` failed: {type(error).__name__}: {error}")
+    results = {}
+    for exercise, name, checker, points in spec["entries"]:
+        function = namespace.get(name)
+        if not callable(function):
+            results[exercise] = (0.0, points, [f"no function named {name}", *notes])
+            continue
+        try:
+            verdict = getattr(exercises, checker)(function)
+            messages = [*verdict.messages, *notes] if not verdict.passed else verdict.messages
+            results[exercise] = (float(verdict.points), float(verdict.max_points), messages)
+        except Exception as error:
+            results[exercise] = (0.0, points, [f"the checker failed: {error}"])
+    private.write(token + " " + json.dumps(results) + "\n")
+    private.flush()
+    return 0
+
+
+def _unique_stems(paths):
+    stems, seen = [], {}
+    for path in paths:
+        stem = Path(path).stem
+        seen[stem] = seen.get(stem, 0) + 1
+        stems.append(stem if seen[stem] == 1 else f"{stem}-{seen[stem]}")
+    return stems
+
+
+def _markdown(path, rows):
+    total = sum(float(r["points"]) for r in rows)
+    out = sum(float(r["max_points"]) for r in rows)
+    lines = [f"# {Path(path).name}", "", f"**{total:g} of {out:g} points**", ""]
+    for row in rows:
+        lines += [f"## {row['exercise']}: {row['points']:g} of {row['max_points']:g}", ""]
+        lines += [f"- {m}" for m in row["feedback"].split(" | ") if m] + [""]
+    return "\n".join(lines)
+
+
+def _gradescope(rows):
+    tests = [
+        dict(name=r["exercise"], score=r["points"], max_score=r["max_points"], output=r["feedback"])
+        for r in rows
+    ]
+    return {"tests": tests, "score": sum(float(r["points"]) for r in rows)}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m dimrig grade", description=__doc__)
+    parser.add_argument("notebooks", nargs="+", metavar="NOTEBOOK")
+    parser.add_argument("--out", default="grades.csv", help="the CSV of grades (grades.csv)")
+    parser.add_argument("--feedback", metavar="DIR", help="one markdown page per submission")
+    parser.add_argument("--timeout", type=float, default=10.0, help="seconds per answer (10)")
+    parser.add_argument("--jobs", type=int, default=1, help="submissions graded at once (1)")
+    parser.add_argument(
+        "--format",
+        choices=["csv", "gradescope"],
+        default="csv",
+        help="gradescope: also one NAME.results.json per submission, in the feedback DIR "
+        "or else next to --out",
+    )
+    args = parser.parse_args(argv)
+    if not args.timeout > 0 or args.jobs < 1:
+        parser.error("--timeout must be > 0 and --jobs >= 1")
+    paths = [Path(p) for p in args.notebooks]
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        graded = list(pool.map(lambda p: _grade_or_say_why(p, args.timeout), paths))
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "w", newline="") as file:
+        writer = csv.DictWriter(file, fieldnames=COLUMNS)
+        writer.writeheader()
+        for rows in graded:
+            writer.writerows(rows)
+    pages = Path(args.feedback) if args.feedback else None
+    if pages:
+        pages.mkdir(parents=True, exist_ok=True)
+    for path, stem, rows in zip(paths, _unique_stems(paths), graded, strict=True):
+        if pages:
+            (pages / f"{stem}.md").write_text(_markdown(path, rows))
+        if args.format == "gradescope":
+            folder = pages or out.parent
+            (folder / f"{stem}.results.json").write_text(json.dumps(_gradescope(rows), indent=1))
+    total = sum(len(rows) for rows in graded)
+    print(f"graded {len(paths)} submission(s), {total} row(s): {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
