@@ -1,4 +1,4 @@
-"""`python -m dimrig figures ...`, `python -m dimrig grade ...`: the command line."""
+"""`python -m dimrig figures ...`, `grade ...`, `edition teacher OUT/`: the command line."""
 
 import sys
 
@@ -11,7 +11,13 @@ def grade(argv):
     return main(argv)
 
 
-COMMANDS = {"figures": figures, "grade": grade}
+def edition(argv):
+    from .edition import main
+
+    return main(argv)
+
+
+COMMANDS = {"figures": figures, "grade": grade, "edition": edition}
 
 
 def main(argv=None):
