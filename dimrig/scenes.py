@@ -51,6 +51,20 @@ def cylinder_targets(
 
 # -- the cloth experiments (Section V.B) ------------------------------------------------------
 
+
+def flat_grid(n, size, corner=(0.0, 0.0), height=0.0):
+    """(n * n, 3) an n x n grid of nodes, `size` metres square, laid flat at `height` with its
+    node 0 at `corner` (x, y), row by row along +x then +y (node j * n + i): the natural state
+    of the cloth.
+
+    >>> flat_grid(2, 1.0).tolist()
+    [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]]
+    """
+    xs = np.linspace(0.0, size, n)
+    x, y = np.meshgrid(xs, xs)
+    return np.c_[corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(n * n, height)]
+
+
 TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (book/notes.md, 'From the 2013 code')
 TABLE_TOP = 0.3  # the height of the table top
 TABLE = (0.0, 0.0, TABLE_HALF, TABLE_HALF, TABLE_TOP)  # (x, y, half width, half depth, top)

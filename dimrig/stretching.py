@@ -55,12 +55,19 @@ class StretchLimits:
 
     def strain(self, points):
         """The largest relative stretch max (E_ij - D_ij) / D_ij over pairs with D_ij > 0."""
+        return self.most_stretched(points)[2]
+
+    def most_stretched(self, points):
+        """(i, j, strain): the pair i < j of largest (E_ij - D_ij) / D_ij among pairs with
+        D_ij > 0, and that strain ((0, 0, 0.0) when no pair is apart at rest)."""
         points = self._check(points)
-        apart = self.rest > 0
-        if not np.any(apart):
-            return 0.0
+        apart = np.flatnonzero(self.rest > 0)
+        if len(apart) == 0:
+            return 0, 0, 0.0
         E = pdist(points)[apart]
-        return float(np.max((E - self.rest[apart]) / self.rest[apart]))
+        strains = (E - self.rest[apart]) / self.rest[apart]
+        pair = apart[np.argmax(strains)]
+        return int(self.i[pair]), int(self.j[pair]), float(strains.max())
 
 
 def stretching_correction(points, D, lam):

@@ -57,6 +57,11 @@ class Coverage:
         """rho: the sum over targets of the distance to the nearest point of the object."""
         return float(self._nearest(points, targets)[2].sum())
 
+    def uncovered(self, points, targets):
+        """(U, 3) the targets not covered: no point within `covered` of them."""
+        _, targets, distances, _ = self._nearest(points, targets)
+        return targets[distances > self.covered]
+
     def coverage(self, points, targets):
         """The fraction of targets covered (nearest point within `covered`)."""
         return float(np.mean(self._nearest(points, targets)[2] <= self.covered))

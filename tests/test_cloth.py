@@ -15,6 +15,7 @@ from dimrig.experiments import (
     stretching_compensation,
     table_clearance,
 )
+from dimrig.scenes import flat_grid
 from dimrig.tasks import Symmetry
 from dimrig.users import ScriptedUser, regrasp
 from tests.helpers import grid
@@ -143,8 +144,7 @@ def _rotation_columns(history, pinch, rotation_scale=50.0):
     """The largest entry of the rotation columns of J over a spreading run, recomputed from
     its sensed state with the controller's own settings."""
     n = round(np.sqrt(history.points.shape[1]))
-    xs = np.linspace(0.0, 0.5, n)
-    grid = np.c_[np.tile(xs, n), np.repeat(xs, n), np.zeros(n * n)]  # the rest shape
+    grid = flat_grid(n, 0.5)  # the rest shape
     D = dimrig.geodesic_distances(grid)
     grasped = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]
     largest = 0.0

@@ -63,3 +63,13 @@ def test_strain_is_the_largest_relative_stretch():
     assert dimrig.strain(points, D) == pytest.approx(0.4)  # the second half is 0.7 for 0.5
     assert dimrig.strain(chain(3, 1.0), D) == pytest.approx(0.0, abs=1e-12)
     assert dimrig.strain(chain(3, 0.5), D) == pytest.approx(-0.5)
+
+
+def test_the_most_stretched_pair_is_named_with_its_strain():
+    rest = np.c_[[0.0, 0.1, 0.2, 0.3], np.zeros(4), np.zeros(4)]
+    limits = dimrig.stretching.StretchLimits(dimrig.geodesic_distances(rest), 0.0)
+    # the far pair (0, 3) stretched to 0.45 (50 %), the first link squeezed
+    points = np.c_[[0.0, 0.05, 0.25, 0.45], np.zeros(4), np.zeros(4)]
+    i, j, strain = limits.most_stretched(points)
+    assert (i, j) == (2, 3) and strain == pytest.approx(1.0)  # 0.2 for a rest length of 0.1
+    assert limits.strain(points) == strain

@@ -124,3 +124,11 @@ def test_run_records_coverage_for_a_coverage_task():
     history = dimrig.run(world, Coverage(targets, covered=0.005), controller, 60)
     assert history.coverage[0] == 0.0 and history.coverage[-1] == 1.0
     assert history.errors[-1] < 0.1 * history.errors[0]
+
+
+def test_coverage_names_the_targets_it_does_not_cover():
+    task = Coverage([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0]], covered=0.1)
+    points = np.array([[0.05, 0.0, 0.0], [1.0, 0.5, 0.0]])
+    uncovered = task.uncovered(points, task.targets(points))
+    assert uncovered.tolist() == [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]]
+    assert task.coverage(points, task.targets(points)) == pytest.approx(1 / 3)

@@ -11,6 +11,7 @@ from ..users import ScriptedUser
 from ..worlds import BulletCloth
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
+LAM = 0.005  # Algorithm 1's lambda, 0.1 Bullet units (Sections V.B-D)
 GRIPPER_RADIUS = 0.005
 
 
@@ -40,7 +41,7 @@ def cloth_spreading(
     iterations=400,
     seed=0,
     n=15,
-    lam=0.005,
+    lam=LAM,
     beta=400.0,
     alpha=0.002,
     covered=0.03,
@@ -130,7 +131,7 @@ def collaborative_cloth(
     height=0.8,
     *,
     k=14.0,
-    lam=0.005,
+    lam=LAM,
     alpha=0.01,
     correction=True,
     rotation=False,

@@ -13,11 +13,9 @@ fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
 def _uncovered_far(history, covered=0.03):
     """The fraction of the table's targets left uncovered at the end that lie in its far
     quarter (y > 0.1 m), where the grippers are."""
-    from scipy.spatial import cKDTree
+    from ..tasks import Coverage
 
-    targets = table_targets()
-    distance, _ = cKDTree(history.points[-1]).query(targets)
-    uncovered = targets[distance > covered]
+    uncovered = Coverage(table_targets(), covered).uncovered(history.points[-1], table_targets())
     return float(np.mean(uncovered[:, 1] > TABLE_HALF / 2)) if len(uncovered) else 0.0
 
 

@@ -93,16 +93,15 @@ def draw_fig6(out, quick, results):
 def _most_stretched_side(history, size=0.5):
     """Where the pair of largest strain lies, at the iteration of the largest strain: "the
     user's side" (x < 0 at rest), "the robot's side" or "both sides"."""
-    from scipy.spatial.distance import pdist
+    from ..jacobian import geodesic_distances
+    from ..scenes import flat_grid
+    from ..stretching import StretchLimits
 
     n = round(np.sqrt(history.points.shape[1]))
-    xs = np.linspace(-size / 2, size / 2, n)
-    rest = np.c_[np.tile(xs, n), np.repeat(xs, n), np.zeros(n * n)]
-    D = pdist(rest)
-    strain = (pdist(history.points[int(np.argmax(history.stretch))]) - D) / D
-    i, j = np.triu_indices(n * n, k=1)
-    pair = int(np.argmax(strain))
-    user = rest[[i[pair], j[pair]], 0] < 0
+    rest = flat_grid(n, size, corner=(-size / 2, -size / 2))
+    limits = StretchLimits(geodesic_distances(rest), 0.0)
+    i, j, _ = limits.most_stretched(history.points[int(np.argmax(history.stretch))])
+    user = rest[[i, j], 0] < 0
     return (
         "the user's side" if user.all() else "the robot's side" if not user.any() else "both sides"
     )
@@ -110,16 +109,14 @@ def _most_stretched_side(history, size=0.5):
 
 def _fig8_differs(runs, n, size=0.5):
     """Section V.D's two claims against our runs: symmetry re-established, stretching held."""
-    import inspect
-
-    from ..experiments import collaborative_cloth, symmetry_recovery
+    from ..experiments import symmetry_recovery
+    from ..experiments.cloth import LAM
 
     rho = runs[True].errors
     pairs = len(_symmetry(runs[True]).match)
     ratio, undone, verdict = symmetry_recovery(rho)
     verdict += f" ({100 * undone:.0f} % of the rise undone by the end)"
-    lam = inspect.signature(collaborative_cloth).parameters["lam"].default
-    allowed = lam / (size / (n - 1))  # the strain lambda allows between neighbouring nodes
+    allowed = LAM / (size / (n - 1))  # the strain lambda allows between neighbouring nodes
     strain = runs[True].stretch.max()
     return (
         f"the paper says symmetry preservation is re-established once the user's gripper comes "

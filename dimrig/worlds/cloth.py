@@ -8,6 +8,7 @@ import numpy as np
 import pybullet as p
 
 from .. import _checks
+from ..scenes import flat_grid
 from .bullet import BulletWorld, laid_at
 
 
@@ -82,11 +83,7 @@ class BulletCloth(BulletWorld):
         super().__init__(deformable=True, **options)
         self.seed = seed
 
-        xs = np.linspace(0.0, self.size, self.n)
-        x, y = np.meshgrid(xs, xs)
-        self.rest_points = np.c_[
-            corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(self.n * self.n, height)
-        ]
+        self.rest_points = flat_grid(self.n, self.size, corner, height)
         # Laid flat, the square is convex: its geodesic distances are the Euclidean ones
         # (footnote 1), as in the lab's code. Paths along the grid lines would overstate the
         # diagonals by up to sqrt(2), and so the stretch allowed off the grid's axes.
