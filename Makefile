@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 INSTALLED := $(VENV)/.installed
 
-.PHONY: figures test book lint bench clean
+.PHONY: figures test book site lint bench clean
 
 figures: $(INSTALLED)
 	$(PY) -m dimrig figures
@@ -15,6 +15,9 @@ test: $(INSTALLED)
 
 book: $(INSTALLED)
 	$(VENV)/bin/jupyter lab book/
+
+site: $(INSTALLED)
+	$(PY) -m dimrig site site
 
 lint: $(INSTALLED)
 	$(VENV)/bin/ruff check .
@@ -26,7 +29,7 @@ bench: $(INSTALLED)
 $(INSTALLED): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[sim,viz,book,dev,dask]'
+	$(PY) -m pip install --quiet -e '.[sim,viz,book,dev,dask,site]'
 	touch $@
 
 clean:

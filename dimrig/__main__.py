@@ -1,4 +1,5 @@
-"""`python -m dimrig figures ...`, `grade ...`, `edition teacher OUT/`: the command line."""
+"""`python -m dimrig figures ...`, `grade ...`, `edition teacher OUT/`, `site [OUT]`: the
+command line."""
 
 import sys
 
@@ -17,7 +18,13 @@ def edition(argv):
     return main(argv)
 
 
-COMMANDS = {"figures": figures, "grade": grade, "edition": edition}
+def site(argv):
+    from .site import main
+
+    return main(argv)
+
+
+COMMANDS = {"figures": figures, "grade": grade, "edition": edition, "site": site}
 
 
 def main(argv=None):

@@ -3,21 +3,27 @@
 The chapters as shipped are the student's edition: each checked exercise is a stub that the
 checker calls. The teacher's edition is the same chapters with every checked exercise's stub
 replaced by the teacher's answer (`dimrig.exercises.solutions`), under the stub's own name, so
-that the checker's cell prints "correct" when the chapter runs. Nothing else changes: the
-notebooks stay without outputs. (Worked model answers for the open exercises are not written
-yet.)
+that the checker's cell prints "correct" when the chapter runs, and a worked model answer
+under each open exercise (`dimrig/exercises/answers/NN.md`: prose, and the code that answers
+it). The edition is then executed, so that what each answer shows is computed when the
+edition is built, in reading mode (or short, with DIMRIG_TEST set, as the tests build it).
 """
 
 import argparse
 import ast
 import inspect
 import json
+import os
+import re
+import sys
+import time
 from pathlib import Path
 
 from .exercises import solutions
 from .grading import REGISTRY
 
 BOOK = Path(__file__).resolve().parent.parent / "book"
+ANSWERS = Path(__file__).resolve().parent / "exercises" / "answers"
 NOTICE = (
     "**Teacher's edition.** The checked exercises' answers are filled in below, from "
     "`dimrig.exercises.solutions`; do not hand this copy out."
@@ -32,8 +38,52 @@ def answer_source(checker, name):
     return ast.unparse(tree)
 
 
-def fill(notebook, entries):
-    """The notebook (a dict) with each checked exercise's stub replaced by its answer."""
+def _cell(kind, text, cell_id):
+    lines = text.strip("\n").split("\n")
+    source = [line + "\n" for line in lines[:-1]] + lines[-1:]
+    cell = {"cell_type": kind, "id": cell_id, "metadata": {}, "source": source}
+    if kind == "code":
+        cell.update(execution_count=None, outputs=[])
+    return cell
+
+
+def model_answers(chapter, folder=ANSWERS):
+    """{exercise number: [cells]}: the model answers to chapter `chapter`'s open exercises,
+    read from `NN.md`, where each `## N` section alternates prose and ```python blocks."""
+    path = Path(folder) / f"{chapter:02d}.md"
+    if not path.exists():
+        return {}
+    text = re.sub(r"<!--.*?-->", "", path.read_text(), flags=re.S)
+    answers = {}
+    for section in re.split(r"^## ", text, flags=re.M)[1:]:
+        head, _, body = section.partition("\n")
+        number = int(head.strip())
+        name = f"answer-{chapter:02d}-{number}"
+        cells = [_cell("markdown", f"**Model answer to exercise {number}.**", name)]
+        for i, part in enumerate(re.split(r"^```python\n(.*?)^```\n?", body, flags=re.S | re.M)):
+            if part.strip():
+                kind = "code" if i % 2 else "markdown"
+                cells.append(_cell(kind, part, f"{name}-{len(cells)}"))
+        answers[number] = cells
+    return answers
+
+
+def open_exercises(notebook):
+    """[(cell index, exercise number)] of the open exercises, in the order the chapter asks them."""
+    found, asking = [], False
+    for index, cell in enumerate(notebook["cells"]):
+        source = "".join(cell["source"])
+        if cell["cell_type"] != "markdown":
+            continue
+        asking = asking or source.startswith("## Exercises")
+        if asking:
+            found += [(index, int(n)) for n in re.findall(r"(?:^|\n)\*\*(\d+)\.\*\*", source)]
+    return found
+
+
+def fill(notebook, entries, answers=None):
+    """The notebook (a dict) with each checked exercise's stub replaced by its answer, and
+    the model answers (`answers`, as `model_answers` reads them) after the open exercises."""
     filled = json.loads(json.dumps(notebook))
     for _, name, checker, _ in entries:
         for cell in filled["cells"]:
@@ -55,20 +105,57 @@ def fill(notebook, entries):
             cell["source"] = [line + "\n" for line in text.split("\n")[:-1]] + [
                 text.split("\n")[-1]
             ]
-    filled["cells"].insert(0, {"cell_type": "markdown", "metadata": {}, "source": [NOTICE]})
+    asked = open_exercises(filled)
+    for index in sorted({index for index, _ in asked}, reverse=True):
+        after = [cell for i, n in asked if i == index for cell in (answers or {}).get(n, [])]
+        filled["cells"][index + 1 : index + 1] = after
+    filled["cells"].insert(0, _cell("markdown", NOTICE, "teachers-edition-notice"))
     return filled
 
 
-def build(out, book=BOOK):
-    """Write the teacher's edition of every chapter in `book` into the folder `out`."""
+def execute(path, timeout=3600):
+    """Run the notebook at `path` in its folder and store it with its outputs."""
+    import nbclient
+    import nbformat
+
+    notebook = nbformat.read(path, as_version=4)
+    client = nbclient.NotebookClient(
+        notebook,
+        timeout=timeout,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(path.parent)}},
+    )
+    before = os.environ.get("DIMRIG_UNATTENDED")
+    os.environ["DIMRIG_UNATTENDED"] = "1"  # the kernel inherits it: nobody at the keys
+    try:
+        client.execute()
+    finally:
+        if before is None:
+            del os.environ["DIMRIG_UNATTENDED"]
+        else:
+            os.environ["DIMRIG_UNATTENDED"] = before
+    nbformat.write(notebook, path)
+
+
+def build(out, book=BOOK, chapters=None, run=False, log=print):
+    """Write the teacher's edition of every chapter in `book` (or of the chapter numbers in
+    `chapters`) into the folder `out`; with `run`, execute each one there too."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for path in sorted(Path(book).glob("[0-9][0-9]-*.ipynb")):
+        chapter = int(path.name[:2])
+        if chapters is not None and chapter not in chapters:
+            continue
         notebook = json.loads(path.read_text())
-        edition = fill(notebook, REGISTRY.get(int(path.name[:2]), []))
+        edition = fill(notebook, REGISTRY.get(chapter, []), model_answers(chapter))
         target = out / path.name
         target.write_text(json.dumps(edition, indent=1, ensure_ascii=False) + "\n")
+        if run:
+            start = time.perf_counter()
+            execute(target)
+            if log:
+                log(f"{path.name}: executed in {time.perf_counter() - start:.0f} s")
         written.append(target)
     return written
 
@@ -79,7 +166,20 @@ def main(argv=None):
     )
     parser.add_argument("which", choices=["teacher"], help="the edition (teacher)")
     parser.add_argument("out", help="the folder to write the chapters into")
+    parser.add_argument(
+        "--chapters", type=int, nargs="+", metavar="N", help="only these chapters (all)"
+    )
+    parser.add_argument(
+        "--no-run",
+        action="store_true",
+        help="write the notebooks without executing them (the answers' numbers are then absent)",
+    )
     args = parser.parse_args(argv)
-    written = build(args.out)
+    written = build(
+        args.out,
+        chapters=args.chapters,
+        run=not args.no_run,
+        log=lambda line: print(line, file=sys.stderr),
+    )
     print(f"the teacher's edition: {len(written)} chapters in {args.out}")
     return 0

@@ -31,8 +31,9 @@ import signal
 import subprocess
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+from .figures import sweeps
 
 # chapter -> [(exercise id, the function the reader defines, its checker, its points)]
 REGISTRY = {
@@ -357,7 +358,15 @@ def main(argv=None):
     parser.add_argument("--out", default="grades.csv", help="the CSV of grades (grades.csv)")
     parser.add_argument("--feedback", metavar="DIR", help="one markdown page per submission")
     parser.add_argument("--timeout", type=float, default=10.0, help="seconds per answer (10)")
-    parser.add_argument("--jobs", type=int, default=1, help="submissions graded at once (1)")
+    parser.add_argument(
+        "--jobs", type=int, default=None, help="submissions graded at once (one per core)"
+    )
+    parser.add_argument(
+        "--executor",
+        default="process",
+        help="where the submissions are graded, as in make figures: serial, process "
+        "(default), dask-local, or dask://host:port (whose workers must see the same files)",
+    )
     parser.add_argument(
         "--format",
         choices=["csv", "gradescope"],
@@ -366,11 +375,20 @@ def main(argv=None):
         "or else next to --out",
     )
     args = parser.parse_args(argv)
-    if not args.timeout > 0 or args.jobs < 1:
+    if not args.timeout > 0 or (args.jobs is not None and args.jobs < 1):
         parser.error("--timeout must be > 0 and --jobs >= 1")
     paths = [Path(p) for p in args.notebooks]
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        graded = list(pool.map(lambda p: _grade_or_say_why(p, args.timeout), paths))
+    try:
+        executor = sweeps.make_executor(args.executor, args.jobs)
+    except sweeps.ExecutorError as error:
+        parser.error(str(error))
+    with executor:
+        # absolute paths, for workers started elsewhere; the rows name them as they were given
+        futures = [executor.submit(_grade_or_say_why, p.resolve(), args.timeout) for p in paths]
+        graded = [
+            [{**row, "submission": str(path)} for row in future.result()]
+            for path, future in zip(paths, futures, strict=True)
+        ]
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     with open(out, "w", newline="") as file:

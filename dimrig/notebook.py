@@ -1,15 +1,27 @@
 """The one switch between a chapter's reading mode and its short test mode: the one place
-that reads DIMRIG_TEST. The library's experiments default to the paper's full lengths; only
-the chapters shorten them, through `full_or_short`."""
+that reads DIMRIG_TEST (and DIMRIG_UNATTENDED, set while `make site` or the teacher's edition
+executes the chapters with nobody at the keys). The
+library's experiments default to the paper's full lengths; only the chapters shorten them,
+through `full_or_short`."""
 
 import os
 import tempfile
 from pathlib import Path
 
+# the clone's root, which holds figures/ and .cache/: the chapters read the figures' data there
+# wherever they run (book/, the site's build folder, a teacher's edition)
+PROJECT = Path(__file__).resolve().parents[1]
+
 
 def test_mode():
     """True when DIMRIG_TEST is set (to anything but "" or "0"): the tests are running."""
     return os.environ.get("DIMRIG_TEST", "") not in ("", "0")
+
+
+def interactive():
+    """True when a person runs the chapter: not in the tests, and not while `make site` or
+    the teacher's edition executes it, where nobody watches a live view or presses a button."""
+    return not test_mode() and os.environ.get("DIMRIG_UNATTENDED", "") in ("", "0")
 
 
 def full_or_short(full, short):

@@ -20,7 +20,7 @@ ROPE_START = (
     0.0,
 )  # where the 1.25 m rope's first capsule lies: centred beside the cylinder
 ARM_BASE = (-0.25, -0.3)  # where chapter 12's arm stands, within reach of the rope's end
-FLOOR = ((-0.5, -0.5), (1.5, 0.7))  # the floor drawn under the rope: corner (x, y), size
+FLOOR = ((-0.9, -0.4), (0.9, 0.6))  # the floor drawn under the rope: two corners (x, y)
 
 
 def cylinder_targets(

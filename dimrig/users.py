@@ -6,6 +6,7 @@ figures' user); `WidgetUser` is a person at ipywidgets buttons (chapter 8), impo
 that this module needs only numpy. `regrasp` does one grasp or release step of a plan.
 """
 
+import html
 from itertools import groupby
 
 import numpy as np
@@ -93,7 +94,8 @@ class WidgetUser:
     `plan` is a folding plan (`experiments.folding_plan`): its runs of grasp and release steps
     are the re-grasps, done one per press of "re-grasp"; its moves are left to the person.
     `press(gripper, twist)` is what a button does, and can be called from code (the tests and
-    the book's test mode do). `history` joins every press's History; `view` (a
+    the book's test mode do); `wait(iterations)` lets the robot catch up while the person
+    holds still. `history` joins every press's History; `view` (a
     `dimrig.viz.scene.MeshcatView`, or anything with `update(points, poses)`) follows each
     press. The buttons come from `widget()`, which imports ipywidgets when called.
     """
@@ -118,14 +120,30 @@ class WidgetUser:
         """The twists of the button being pressed, spread over `repeats` iterations."""
         return self._twists
 
+    def error(self):
+        """rho now, on the sensed cloth."""
+        points = self.world.sense_points()
+        return float(self.task.error(points, self.task.targets(points)))
+
     def press(self, gripper, twist):
         """Move user gripper `gripper` by the (6,) twist, over `repeats` iterations."""
         if self.done:
             raise ValueError("the collaboration is over (after the hand-off)")
         self._twists = np.zeros((self.n_grippers, 6))
         self._twists[gripper] = np.asarray(twist, dtype=float) / self.repeats
-        self._histories.append(run(self.world, self.task, self.controller, self.repeats, user=self))
-        self._twists = np.zeros((self.n_grippers, 6))
+        try:
+            self._run(self.repeats)
+        finally:
+            self._twists = np.zeros((self.n_grippers, 6))
+
+    def wait(self, iterations=20):
+        """Hold the user's grippers still for `iterations` while the robot goes on."""
+        if self.done:
+            raise ValueError("the collaboration is over (after the hand-off)")
+        self._run(iterations)
+
+    def _run(self, iterations):
+        self._histories.append(run(self.world, self.task, self.controller, iterations, user=self))
         if self.view is not None:
             self.view.update(self.world.sense_points(), self.world.gripper_poses())
 
@@ -144,45 +162,67 @@ class WidgetUser:
         return History.concatenate(self._histories)
 
     def widget(self):
-        """Buttons: +/- x, y, z and a turn about z for each user gripper, and re-grasp."""
+        """The panel: for each user gripper, buttons +/- x, y, z and a turn about z; the step
+        (1 to 5 cm) and how many steps a press makes; "robot: catch up", which holds the
+        user's grippers still for 20 iterations; "re-grasp"; and a status line with rho and
+        what went wrong, if anything. Buttons that can no longer act are disabled."""
         import ipywidgets as widgets
 
-        status = widgets.Label()
+        status = widgets.HTML()
+        step = widgets.IntSlider(
+            value=round(100 * self.step), min=1, max=5, description="step (cm)"
+        )
+        times = widgets.IntSlider(value=1, min=1, max=10, description="steps a press")
+        moves, rows = [], []
 
-        def show():
-            rho = self._histories[-1].errors[-1] if self._histories else float("nan")
+        def show(problem=None):
             left = len(self.regrasps)
-            status.value = f"rho {rho:.2f} m, re-grasps left: {left}" + (
-                " (handed off)" if self.done else ""
-            )
+            text = f"rho {self.error():.2f} m, re-grasps left: {left}"
+            if self.done:
+                text += " (handed off: the fold is done)"
+            if problem:
+                text += f' <b style="color: #b00">{html.escape(problem)}</b>'
+            status.value = text
+            for button in moves:
+                button.disabled = self.done
+            regrasp_button.disabled = not self.regrasps
+
+        def acting(action):
+            def on_click(_):
+                try:
+                    action()
+                    show()
+                except Exception as error:  # shown in the notebook, not only in the log
+                    show(f"{type(error).__name__}: {error}")
+
+            return on_click
 
         def mover(gripper, axis, sign):
-            def move(_):
+            def move():
                 twist = np.zeros(6)
                 if axis == "turn":
                     twist[5] = sign * 0.1
                 else:
-                    twist[AXES[axis]] = sign * self.step
-                self.press(gripper, twist)
-                show()
+                    twist[AXES[axis]] = sign * step.value / 100
+                for _ in range(times.value):
+                    self.press(gripper, twist)
 
             return move
 
-        rows = []
         for gripper in range(self.n_grippers):
             buttons = []
             for axis in ("x", "y", "z", "turn"):
                 for sign, mark in ((-1, "-"), (1, "+")):
                     button = widgets.Button(description=f"{mark}{axis}", layout={"width": "60px"})
-                    button.on_click(mover(gripper, axis, sign))
+                    button.on_click(acting(mover(gripper, axis, sign)))
                     buttons.append(button)
+            moves += buttons
             rows.append(widgets.HBox([widgets.Label(f"user gripper {gripper}"), *buttons]))
-        regrasp = widgets.Button(description="re-grasp", button_style="warning")
-
-        def on_regrasp(_):
-            self.regrasp()
-            show()
-
-        regrasp.on_click(on_regrasp)
+        catch_up = widgets.Button(description="robot: catch up", tooltip="20 iterations, you still")
+        catch_up.on_click(acting(self.wait))
+        moves.append(catch_up)
+        regrasp_button = widgets.Button(description="re-grasp", button_style="warning")
+        regrasp_button.on_click(acting(self.regrasp))
         show()
-        return widgets.VBox([*rows, widgets.HBox([regrasp, status])])
+        controls = widgets.HBox([step, times])
+        return widgets.VBox([*rows, controls, widgets.HBox([catch_up, regrasp_button]), status])

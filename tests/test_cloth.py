@@ -242,9 +242,28 @@ def test_the_widget_user_moves_its_gripper_and_the_robot_answers():
         np.testing.assert_allclose(after[1] - before[1], [0, 0, 0.05], atol=1e-9)
         assert after[3, 2] - before[3, 2] > 0.02  # the robot's far gripper lifts too
         assert len(user.history) == 20 and user.history.gripper_poses.shape[1] == 4
-        user.widget()  # the buttons build
-        user.regrasp()
-        user.regrasp()
+        user.wait(3)  # the robot catches up, the user's grippers still
+        np.testing.assert_allclose(world.gripper_poses()[:2, :3, 3], after[:2], atol=1e-12)
+        assert len(user.history) == 23
+
+        panel = user.widget()
+        buttons = {b.description: b for row in panel.children for b in getattr(row, "children", ())}
+        status = panel.children[-1]
+        assert "rho" in status.value and "nan" not in status.value  # before any press too
+        rows = [r for r in panel.children[:2] if r.children[0].value == "user gripper 1"]
+        plus_z = next(b for b in rows[0].children[1:] if b.description == "+z")
+        height = world.gripper_poses()[1, 2, 3]
+        plus_z.click()  # the default step, 1 cm
+        assert np.isclose(world.gripper_poses()[1, 2, 3] - height, 0.01)
+        buttons["re-grasp"].click()
+        buttons["re-grasp"].click()
         assert user.done and world.grasped[2].size == 0
+        assert "handed off" in status.value
+        assert (
+            plus_z.disabled and buttons["re-grasp"].disabled and buttons["robot: catch up"].disabled
+        )
         with pytest.raises(ValueError, match="over"):
             user.press(0, np.zeros(6))
+        user.done = False  # as if the fold went on: the robot let go, and the failure is shown
+        plus_z.click()
+        assert "ValueError: grasped[0] is empty" in status.value

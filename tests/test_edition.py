@@ -1,4 +1,5 @@
-"""The teacher's edition: every checked exercise answered, and the checker agrees."""
+"""The teacher's edition: every checked exercise answered (and the checker agrees), a model
+answer under every open one, and the whole edition runs."""
 
 import ast
 import json
@@ -6,6 +7,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from dimrig import edition, exercises
 from dimrig.grading import REGISTRY
@@ -28,7 +30,7 @@ def _defined(notebook, name):
 
 def test_the_teachers_edition_answers_every_checked_exercise(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "dimrig", "edition", "teacher", str(tmp_path)],
+        [sys.executable, "-m", "dimrig", "edition", "teacher", str(tmp_path), "--no-run"],
         capture_output=True,
         text=True,
         check=True,
@@ -39,6 +41,8 @@ def test_the_teachers_edition_answers_every_checked_exercise(tmp_path):
         student = json.loads(path.read_text())
         teacher = json.loads((tmp_path / path.name).read_text())
         assert "Teacher's edition" in "".join(teacher["cells"][0]["source"])
+        answers = [c for c in teacher["cells"] if c.get("id", "").startswith("answer-")]
+        teacher["cells"] = [c for c in teacher["cells"] if c not in answers]
         assert len(teacher["cells"]) == len(student["cells"]) + 1
         for _, name, checker, points in REGISTRY[int(path.name[:2])]:
             # the stub fails in the student's edition; the answer passes in the teacher's
@@ -47,3 +51,45 @@ def test_the_teachers_edition_answers_every_checked_exercise(tmp_path):
             assert verdict.passed and verdict.points == points, (path.name, verdict)
         changed = [a for a, b in zip(student["cells"], teacher["cells"][1:], strict=True) if a != b]
         assert len(changed) == len(REGISTRY[int(path.name[:2])])  # only the exercise cells
+
+
+CHAPTERS = sorted(edition.BOOK.glob("[0-9][0-9]-*.ipynb"))
+
+
+def test_every_open_exercise_has_a_model_answer_and_only_those():
+    for path in CHAPTERS:
+        chapter = int(path.name[:2])
+        asked = [n for _, n in edition.open_exercises(json.loads(path.read_text()))]
+        answers = edition.model_answers(chapter)
+        assert sorted(answers) == sorted(asked), path.name
+        for number, cells in answers.items():
+            assert any(c["cell_type"] == "code" for c in cells), (path.name, number)
+
+
+def test_the_answers_sit_under_their_exercises():
+    notebook = json.loads(CHAPTERS[0].read_text())
+    filled = edition.fill(notebook, [], edition.model_answers(1))
+    sources = ["".join(c["source"]) for c in filled["cells"]]
+    headings = [i for i, s in enumerate(sources) if s.startswith("**Model answer to exercise")]
+    asked = [i for i, s in enumerate(sources) if "**2.** Build" in s]
+    assert [sources[i].split()[-1] for i in headings] == ["2.**", "3.**", "4.**"]
+    assert headings[0] == asked[0] + 1  # right after the cell that asks them
+    assert headings == sorted(headings)
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name[:2])
+def test_the_teachers_edition_runs_with_its_answers(tmp_path, path):
+    """Each chapter of the edition executes (short, as DIMRIG_TEST is set): every checked
+    answer prints "correct", and every model answer's code runs and shows something."""
+    (written,) = edition.build(tmp_path, chapters=[int(path.name[:2])], run=True, log=None)
+    cells = json.loads(written.read_text())["cells"]
+    text = "\n".join(
+        "".join(o.get("text", "")) for c in cells if c["cell_type"] == "code" for o in c["outputs"]
+    )
+    assert "not yet (" not in text and text.count("correct (") == len(REGISTRY[int(path.name[:2])])
+    shown = {}
+    for cell in cells:
+        if cell.get("id", "").startswith("answer-") and cell["cell_type"] == "code":
+            number = cell["id"].split("-")[2]
+            shown[number] = shown.get(number, False) or bool(cell["outputs"])
+    assert all(shown.values()), (path.name, shown)

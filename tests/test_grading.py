@@ -182,3 +182,36 @@ def test_thirty_right_submissions_on_two_jobs(tmp_path):
     with open(out, newline="") as file:
         rows = list(csv.DictReader(file))
     assert len(rows) == 30 and all(float(row["points"]) == 1.0 for row in rows)
+
+
+@pytest.mark.parametrize("executor", ["serial", "dask-local"])
+def test_every_executor_gives_the_same_grades(tmp_path, executor):
+    """The executors of `make figures` grade too: in this process's children one at a time,
+    or on a Dask cluster, with the same rows as the process pool above."""
+    pytest.importorskip("distributed")
+    for name in ("01-right", "01-wrong", "01-raises"):
+        (tmp_path / f"{name}.ipynb").write_text(notebook_with(SUBMISSIONS[name]))
+    out = tmp_path / "grades.csv"
+    subprocess.run(
+        [sys.executable, "-m", "dimrig", "grade", "--out", str(out), "--executor", executor]
+        + ["--jobs", "2", *sorted(map(str, tmp_path.glob("*.ipynb")))],
+        check=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
+    with open(out, newline="") as file:
+        points = {
+            Path(row["submission"]).stem: float(row["points"]) for row in csv.DictReader(file)
+        }
+    assert points == {name: EXPECTED[name] for name in ("01-right", "01-wrong", "01-raises")}
+
+
+def test_an_unknown_executor_is_a_one_line_error(tmp_path):
+    result = subprocess.run(
+        [sys.executable, "-m", "dimrig", "grade", "--executor", "threads", "x.ipynb"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode == 2 and "executor must be serial, process" in result.stderr
+    assert not (tmp_path / "grades.csv").exists()

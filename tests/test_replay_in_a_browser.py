@@ -1,6 +1,7 @@
 """A replay opens in a real headless browser, draws the scene, and moves."""
 
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -9,9 +10,9 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-from dimrig.experiments import rope_winding
-from dimrig.scenes import CYLINDER, FLOOR, cylinder_targets
-from dimrig.viz.scene import MeshcatView, save_replay
+from dimrig.experiments import cloth_spreading, rope_winding
+from dimrig.scenes import CYLINDER, FLOOR, TABLE_BOX, cylinder_targets, table_targets
+from dimrig.viz.scene import MeshcatView, frame_camera, grid_faces, save_replay
 
 CHROMIUM = shutil.which("chromium")
 needs_chromium = pytest.mark.skipif(
@@ -66,30 +67,66 @@ def meshcat_servers():
             command = (folder / "cmdline").read_bytes()
         except OSError:  # the process ended meanwhile
             continue
-        if b"meshcat.servers" in command:
+        if b"meshcat.servers" in command or b"dimrig.viz.meshcat_server" in command:
             running.add(folder.name)
     return running
 
 
+def green_share(image):
+    """The share of the frame in the object's green (shaded: green well above red and blue)."""
+    green = (image[:, :, 1] > image[:, :, 0] + 0.1) & (image[:, :, 1] > image[:, :, 2] + 0.1)
+    return green.mean()
+
+
+@pytest.fixture(scope="module")
+def cloth_history():
+    return cloth_spreading(iterations=12)
+
+
 @needs_chromium
-def test_a_replay_draws_the_scene_and_changes_over_time(tmp_path):
-    history = rope_winding(iterations=30)
+@pytest.mark.parametrize("kind", ["rope", "cloth"])
+def test_a_replay_frames_the_object_and_changes_over_time(tmp_path, kind, cloth_history):
+    if kind == "rope":
+        history = rope_winding(iterations=30)
+        scene = dict(cylinders=[CYLINDER], table=FLOOR, targets=cylinder_targets())
+    else:
+        history = cloth_history
+        scene = dict(grid=15, boxes=[TABLE_BOX], targets=table_targets())
     before = meshcat_servers()
-    page = save_replay(
-        tmp_path / "replay.html",
-        history,
-        cylinders=[CYLINDER],
-        table=FLOOR,
-        targets=cylinder_targets(),
-    )
-    assert meshcat_servers() <= before, "the meshcat server was left running"
-    early = screenshot(page, tmp_path / "early.png", 200, tmp_path / "profile-early")
-    late = screenshot(page, tmp_path / "late.png", 3000, tmp_path / "profile-late")
-    assert early.std() > 0.05  # not a blank page
-    green = (late[:, :, 1] > late[:, :, 0] + 0.1) & (late[:, :, 1] > late[:, :, 2] + 0.1)
-    assert green.sum() > 20, "the rope is not drawn"
+    page = save_replay(tmp_path / "replay.html", history, fps=10, **scene)
+    assert meshcat_servers() <= before, "a meshcat server was started or left running"
+    assert page.stat().st_size < 4 * 2**20
+    assert not re.search(r'(?:src|href)="https?:', page.read_text())  # loads nothing
+    early = screenshot(page, tmp_path / "early.png", 150, tmp_path / "profile-early")
+    late = screenshot(page, tmp_path / "late.png", 5000, tmp_path / "profile-late")
+    # framed: at the end the rope, 1 cm thick, is over 0.5 % of the frame, the cloth over 5 %
+    assert green_share(late) > (0.005 if kind == "rope" else 0.05), green_share(late)
     moved = np.abs(early - late).sum(axis=2) > 0.1
-    assert moved.sum() > 50, "the replay does not change over time"
+    assert moved.sum() > 200, "the replay does not change over time"
+
+
+def test_a_replay_refuses_a_grid_that_is_not_the_cloth(tmp_path, cloth_history):
+    with pytest.raises(ValueError, match="grid must be n with n \\* n = 225"):
+        save_replay(tmp_path / "x.html", cloth_history, grid=14)
+
+
+def test_the_cloth_grid_faces_cover_every_cell_once():
+    faces = grid_faces(3)
+    assert faces.shape == (8, 3) and faces.max() == 8
+    cells = {tuple(sorted(set(a) | set(b))) for a, b in zip(faces[:4], faces[4:], strict=True)}
+    assert cells == {(0, 1, 3, 4), (1, 2, 4, 5), (3, 4, 6, 7), (4, 5, 7, 8)}
+
+
+def test_the_camera_keeps_every_corner_in_view():
+    rng = np.random.default_rng(0)
+    points = rng.normal(size=(50, 3))
+    camera = frame_camera(points, azimuth=-60, elevation=30)
+    eye, target = np.array(camera["position"]), np.array(camera["target"])
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    relative = points - eye
+    angle = np.degrees(np.arccos(relative @ forward / np.linalg.norm(relative, axis=1)))
+    assert angle.max() < camera["fov"] / 2 * 4 / 3  # every point in the 4:3 view
+    assert angle.max() > camera["fov"] / 2 * 0.6  # and the view not much wider than them
 
 
 def test_the_live_view_runs_without_a_browser_and_leaves_no_server():

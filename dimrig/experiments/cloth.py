@@ -12,6 +12,7 @@ from ..worlds import BulletCloth
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
 LAM = 0.005  # Algorithm 1's lambda, 0.1 Bullet units (Sections V.B-D)
+COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (book/notes.md)
 GRIPPER_RADIUS = 0.005
 
 
@@ -44,7 +45,7 @@ def cloth_spreading(
     lam=LAM,
     beta=400.0,
     alpha=0.002,
-    covered=0.03,
+    covered=COVERED,
     rotation=True,
     rotation_scale=50.0,
     pinch=2,

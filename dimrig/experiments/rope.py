@@ -82,17 +82,23 @@ def arm_winding(
     lam=0.005,
     beta=200.0,
     alpha=0.003,
-    base=ARM_BASE,
+    base=None,
     world=None,
 ):
-    """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12):
-    the same task and parameters, commands in joint space (`dimrig.arm.ArmController`).
-    `world` may be an open ArmRope to use instead (and leave open), to inspect afterwards."""
+    """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12;
+    `scenes.ARM_BASE` by default): the same task and parameters, commands in joint space
+    (`dimrig.arm.ArmController`). `world` may be an open ArmRope to use instead (and leave
+    open), to inspect afterwards; its arm stands where the world was built, so give `base`
+    to the ArmRope, not here."""
+    if world is not None and base is not None:
+        raise ValueError("base must be None when world is given: build the ArmRope at the base")
     cylinder = CYLINDER
     task = Coverage(cylinder_targets(), covered=0.01)
     own = world is None
     if own:
-        world = ArmRope(cylinder=cylinder, seed=seed, start=ROPE_START, base=base)
+        world = ArmRope(
+            cylinder=cylinder, seed=seed, start=ROPE_START, base=ARM_BASE if base is None else base
+        )
     try:
         arm = ArmController.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
         return run(world, task, arm, iterations, seed=seed)

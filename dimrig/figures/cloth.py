@@ -23,6 +23,7 @@ def draw_fig5(out, quick, results):
     """Fig. 5: snapshots of the cloth spreading across the table (the first seed), with lines
     from table points to their closest cloth points, a replay page, and numbers over seeds."""
     from ..experiments import table_clearance
+    from ..experiments.cloth import COVERED
     from ..viz.scene import save_replay
     from ..viz.snapshots import coverage_lines, snapshot_strip
 
@@ -40,7 +41,13 @@ def draw_fig5(out, quick, results):
         commands=history.commands,
     )
     replay = save_replay(
-        out / "fig5-cloth-spreading-replay.html", history, every=4, boxes=[TABLE_BOX]
+        out / "fig5-cloth-spreading-replay.html",
+        history,
+        every=4,
+        grid=n,
+        boxes=[TABLE_BOX],
+        targets=table_targets(),
+        covered=COVERED,
     )
     start = [h.coverage[0] for h in results]
     end = [h.coverage[-1] for h in results]

@@ -279,3 +279,20 @@ def _bar(total, label):
     except ImportError:  # tqdm comes with the book's extra; without it, no bar
         return _NoBar()
     return tqdm(total=total, desc=label, unit="run", leave=False)
+
+
+PROJECT_CACHE = ROOT.parent / ".cache" / "runs"  # where `make figures` keeps its runs, by default
+
+
+def for_chapter(runs, progress, short_iterations):
+    """The results of `runs` (the figures' own Runs) as a chapter needs them. When a person
+    reads, from the cache that `make figures` and `make site` fill (`.cache/runs` in the
+    project), the missing ones computed on a process pool, one job per core, with a progress
+    bar. In the tests, each run shortened to `short_iterations` and computed here, uncached."""
+    from ..notebook import test_mode
+
+    if test_mode():
+        short = [Run(run.function, {**run.kwargs, "iterations": short_iterations}) for run in runs]
+        return compute(short)
+    with make_executor("process", min(len(runs), os.cpu_count() or 1)) as executor:
+        return compute(runs, executor=executor, cache=Cache(PROJECT_CACHE), progress=progress)

@@ -67,7 +67,15 @@ def draw_fig6(out, quick, results):
     png = save(fig, out / "fig6-collaborative-folding.png")
     data = out / "fig6-collaborative-folding.npz"
     np.savez_compressed(data, errors=history.errors, frames=np.array(frames))
-    replay = save_replay(out / "fig6-collaborative-folding-replay.html", history, every=4)
+    replay = save_replay(
+        out / "fig6-collaborative-folding-replay.html",
+        history,
+        every=4,
+        grid=n,
+        gripper_colors=USER_AND_ROBOT,
+        azimuth=-100,
+        elevation=40,
+    )
     pairs = len(task.match)
     gaps = [1000 * history.errors[p] / pairs for p in pauses]
     settled = ", ".join(f"{history.errors[p]:.2f}" for p in pauses)
@@ -171,7 +179,15 @@ def draw_fig8(out, quick, results):
         errors_with_correction=runs[True].errors,
         errors_without=runs[False].errors,
     )
-    replay = save_replay(out / "fig8-stretching-compensation-replay.html", history, every=2)
+    replay = save_replay(
+        out / "fig8-stretching-compensation-replay.html",
+        history,
+        every=2,
+        grid=round(np.sqrt(history.points.shape[1])),
+        gripper_colors=USER_AND_ROBOT,
+        azimuth=-100,
+        elevation=40,
+    )
     x = {flag: runs[flag].gripper_poses[pulled, 3, 0, 3] for flag in runs}
     rho = history.errors
     shows = (

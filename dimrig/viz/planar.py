@@ -1,5 +1,7 @@
 """Top-down pictures and animations of a planar rope, with matplotlib."""
 
+import re
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
@@ -82,4 +84,24 @@ def animate(
     player = FuncAnimation(fig, show, frames=range(0, len(points), every), interval=interval)
     page = player.to_jshtml(default_mode="once")
     plt.close(fig)
-    return page
+    return offline_player(page)
+
+
+# matplotlib's player draws its buttons with Font Awesome from a CDN; offline they are blank
+ICONS = {
+    "fa-minus": "&minus;",
+    "fa-fast-backward": "&#x23EE;",
+    "fa-step-backward": "&#x25C2;",
+    "fa-play fa-flip-horizontal": "&#x25C0;",
+    "fa-pause": "&#x23F8;",
+    "fa-play": "&#x25B6;",
+    "fa-step-forward": "&#x25B8;",
+    "fa-fast-forward": "&#x23ED;",
+    "fa-plus": "+",
+}
+
+
+def offline_player(page):
+    """matplotlib's JavaScript player with its buttons as text and no link to a CDN."""
+    page = re.sub(r'<link rel="stylesheet"\s+href="https://[^"]*font-awesome[^"]*">', "", page)
+    return re.sub(r'<i class="fa (fa-[\w -]+?)"></i>', lambda m: ICONS.get(m.group(1), "?"), page)

@@ -5,8 +5,33 @@ sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indic
 release(g). Only this package and the visualisation import a simulator or a viewer.
 """
 
-from .cloth import BulletCloth
-from .planar import PlanarRope, SimulationError
-from .rope import BulletRope
+import ctypes
+import os
+import sys
+
+
+def _import_pybullet_quietly():
+    """pybullet prints its build time to standard error from C when imported: keep that
+    line out of the chapters' outputs (C's buffers are flushed while it still goes nowhere)."""
+    if "pybullet" in sys.modules:
+        return
+    sys.stderr.flush()
+    saved, nowhere = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(nowhere, 2)
+        import pybullet  # noqa: F401
+
+        ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(nowhere)
+
+
+_import_pybullet_quietly()
+
+from .cloth import BulletCloth  # noqa: E402
+from .planar import PlanarRope, SimulationError  # noqa: E402
+from .rope import BulletRope  # noqa: E402
 
 __all__ = ["BulletCloth", "BulletRope", "PlanarRope", "SimulationError"]
