@@ -3,9 +3,11 @@
     make bench        or        .venv/bin/python benchmarks/controller_step.py [--repeats N]
 
 The states are what the controller sees mid-task: a rope bent into an arc, and a cloth
-rolled part-way onto a cylinder, every length kept ("slack") or with one gripper pulled
-2 cm too far, so that many pairs are stretched past lambda ("pulled"). Each gripper has an
-obstacle point 5 cm away, so every part of Algorithm 3 runs.
+rolled part-way onto a cylinder, every length kept ("slack"), with one gripper pulled
+2 cm too far, so that many pairs are stretched past lambda ("pulled"), or grown by a fifth
+about its centre, so that every pair is ("every pair stretched", the paper's 45 x 45 cloth
+as pybullet lets it sag). Each gripper has an obstacle point 5 cm away, so every part of
+Algorithm 3 runs. Beside each step, scipy's pdist on the same points, the all-pairs floor.
 """
 
 import argparse
@@ -13,12 +15,13 @@ import platform
 import time
 
 import numpy as np
+from scipy.spatial.distance import pdist, squareform
 
 import dimrig
 from dimrig import reference
 
 
-def cloth_case(n, pull):
+def cloth_case(n, pull, grow=1.0):
     x, y = np.meshgrid(np.linspace(0, 0.5, n), np.linspace(0, 0.5, n))
     rest = np.c_[x.ravel(), y.ravel(), np.zeros(n * n)]
     bend = rest[:, 0] / 0.4
@@ -26,6 +29,7 @@ def cloth_case(n, pull):
     # Each gripper pinches the 2 x 2 nodes at its corner (three or more off one line: full rank).
     grasped = [np.array([0, 1, n, n + 1]), np.array([n - 1, n - 2, 2 * n - 1, 2 * n - 2])]
     points[grasped[0]] += [-pull, 0.0, 0.0]
+    points = points.mean(axis=0) + grow * (points - points.mean(axis=0))
     poses = np.stack([dimrig.pose_from([0, 0.3, 0.1], points[g].mean(0)) for g in grasped])
     params = dict(k=14.0, lam=0.005, beta=2000.0, alpha=0.005, rotation_scale=50.0)
     return rest, grasped, points, poses, params, True
@@ -57,18 +61,27 @@ def main():
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     cases = [("rope, G=1, translation only", 50, rope_case(50))]
-    for n in (20, 25, 50):
-        for state, pull in (("slack", 0.0), ("pulled", 0.02)):
+    for n in (20, 25, 45, 50):
+        for state, pull, grow in (
+            ("slack", 0.0, 1.0),
+            ("pulled", 0.02, 1.0),
+            ("every pair stretched", 0.0, 1.2),
+        ):
+            if state.startswith("every") and n == 20:
+                continue
             cases.append(
-                (f"cloth {n} x {n}, G=2, rotation on, {state}", n * n, cloth_case(n, pull))
+                (f"cloth {n} x {n}, G=2, rotation on, {state}", n * n, cloth_case(n, pull, grow))
             )
     print(f"# Controller.step, median of {args.repeats} (literal: {args.literal_repeats})")
     print(
         f"# {platform.processor() or platform.machine()}, numpy {np.__version__}, "
         f"python {platform.python_version()}"
     )
-    print("| case | P | fast step | literal step | speed-up | points in stretched pairs |")
-    print("| --- | --- | --- | --- | --- | --- |")
+    print(
+        "| case | P | fast step | pdist | step / pdist | literal step | speed-up | "
+        "pairs stretched |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for name, P, case in cases:
         print(measure(name, P, case, args.repeats, args.literal_repeats, rng))
 
@@ -101,14 +114,15 @@ def measure(name, P, case, repeats, literal_repeats, rng):
         )
 
     fast_time = median_seconds(fast, repeats)
+    floor = median_seconds(lambda: pdist(points), repeats)
     literal_time = median_seconds(literal, literal_repeats)
     disagreement = np.abs(fast() - literal()).max()
     assert disagreement < 1e-9, f"fast and literal disagree by {disagreement}"
-    correction = dimrig.stretching_correction(points, D, params["lam"])
-    stretched = int(np.count_nonzero(correction.any(axis=1)))
+    stretched = int(np.count_nonzero(pdist(points) - squareform(D, checks=False) > params["lam"]))
     return (
-        f"| {name} | {P} | {fast_time * 1e3:.3f} ms | {literal_time * 1e3:.0f} ms | "
-        f"{literal_time / fast_time:.0f}x | {stretched} |"
+        f"| {name} | {P} | {fast_time * 1e3:.3f} ms | {floor * 1e3:.3f} ms | "
+        f"{fast_time / floor:.1f} | {literal_time * 1e3:.0f} ms | "
+        f"{literal_time / fast_time:.0f}x | {stretched} of {P * (P - 1) // 2} |"
     )
 
 

@@ -55,7 +55,9 @@ class History:
         )
 
 
-def run(world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner=None):
+def run(
+    world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner=None, progress=None
+):
     """MainLoop, Algorithm 3: `iterations` passes of sense, plan and move.
 
     Each pass senses the points (line 3) and adds zero-mean Gaussian noise of standard
@@ -76,6 +78,9 @@ def run(world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner
     A `tuner` (`dimrig.tuning`) chooses k as the run goes: each iteration it is told what the
     last command did, from the sensed points and the sensed rho (what the controller could
     know), and the controller takes its k. History.k records the k of every command.
+
+    `progress`, if given, is called as progress(done, iterations) after each iteration (the
+    chapters' progress bars, `dimrig.notebook.progress_bar`).
     """
     iterations = _checks.count(iterations, "iterations")
     noise = _checks.nonnegative(noise, "noise")
@@ -138,4 +143,6 @@ def run(world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner
         rows["k"].append(controller.k)
 
         world.move_grippers(qdot)
+        if progress is not None:
+            progress(len(rows["errors"]), iterations)
     return History(**{name: np.asarray(values, dtype=float) for name, values in rows.items()})

@@ -24,6 +24,26 @@ def interactive():
     return not test_mode() and os.environ.get("DIMRIG_UNATTENDED", "") in ("", "0")
 
 
+def progress_bar(label):
+    """A `progress` for `dimrig.run` and the experiments: a bar labelled `label` while a
+    person reads, None (no bar) in the tests and in unattended builds."""
+    if not interactive():
+        return None
+    from tqdm.auto import tqdm
+
+    bar = None
+
+    def progress(done, total):
+        nonlocal bar
+        if bar is None:
+            bar = tqdm(total=total, desc=label, unit="iteration", leave=False)
+        bar.update(done - bar.n)
+        if done >= total:
+            bar.close()
+
+    return progress
+
+
 def full_or_short(full, short):
     """`full` when a person is reading, `short` when the tests run the chapter:
     `full_or_short(800, 40)` iterations."""

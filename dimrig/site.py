@@ -11,6 +11,7 @@ comes from `sphinx-mathjax-offline`, the theme's fonts and scripts from the them
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -48,6 +49,7 @@ sphinx:
   config:
     nb_execution_raise_on_error: true
     nb_merge_streams: true
+    nb_ipywidgets_js: {{}}
     html_show_sourcelink: false
     html_last_updated_fmt: ""
     suppress_warnings:
@@ -110,12 +112,14 @@ def stage(src, notebooks=None, book=BOOK, cache=None):
 
 def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print):
     """Stage the sources in `work`/src, build them with Jupyter Book, copy the HTML to `out`.
-    Returns ({notebook name: seconds its execution took}, from MyST-NB's cache, and whether
-    the run cache was cold when the build began)."""
+    Returns ({notebook name: seconds its execution took} for the notebooks this build
+    executed (the others came from MyST-NB's cache), and whether the run cache was cold
+    when the build began)."""
     work = Path(work)
     runs = ROOT / ".cache" / "runs"
     cold = not runs.exists() or not any(runs.iterdir())
     src = stage(work / "src", notebooks)
+    before = execution_times(work / "jupyter_cache")
     start = time.perf_counter()
     env = {**os.environ, "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
     env.pop("DIMRIG_TEST", None)  # the site shows the reading mode, with nobody at the keys
@@ -135,9 +139,29 @@ def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print):
     if out.exists():
         shutil.rmtree(out)
     shutil.copytree(src / "_build" / "html", out)
+    loads = external_loads(out)
+    if loads:
+        raise RuntimeError(f"pages load from the network: {loads[:5]}")
     if log:
         log(f"built {out / 'index.html'} in {time.perf_counter() - start:.0f} s")
-    return execution_times(work / "jupyter_cache"), cold
+    after = execution_times(work / "jupyter_cache")
+    executed = {
+        name: seconds for name, (pk, seconds) in after.items() if before.get(name) != (pk, seconds)
+    }
+    return executed, cold
+
+
+EXTERNAL = re.compile(r'<(?:script|link|img|iframe)\b[^>]*(?:src|href)="(https?:[^"]*)"')
+
+
+def external_loads(site):
+    """[(page, URL)] of what the pages in `site` would load from the network (nothing, we
+    check: a link the reader follows is fine, a script, style, image or frame is not)."""
+    return [
+        (str(page.relative_to(site)), url)
+        for page in sorted(Path(site).rglob("*.html"))
+        for url in EXTERNAL.findall(page.read_text(errors="replace"))
+    ]
 
 
 READING_TIME = "*Reading mode:"
@@ -171,11 +195,14 @@ def stamp_reading_times(times, cold, book=BOOK, today=None):
 
 
 def execution_times(cache):
-    """{notebook name: seconds} of each notebook's last execution in the MyST-NB cache."""
+    """{notebook name: (record id, seconds)} of each notebook's last execution in the MyST-NB
+    cache (empty when there is no cache yet)."""
+    if not Path(cache).exists():
+        return {}
     from jupyter_cache import get_cache
 
     records = sorted(get_cache(str(cache)).list_cache_records(), key=lambda r: r.created)
-    return {Path(r.uri).name: r.data.get("execution_seconds") for r in records}
+    return {Path(r.uri).name: (r.pk, r.data.get("execution_seconds")) for r in records}
 
 
 def main(argv=None):
@@ -183,9 +210,12 @@ def main(argv=None):
     parser.add_argument("out", nargs="?", default="site", help="where the HTML goes (site)")
     args = parser.parse_args(argv)
     times, cold = build(args.out)
-    stamp_reading_times(times, cold)
     for name, seconds in times.items():
         print(f"{name}: executed in {seconds:.0f} s")
+    if cold:  # the chapters' first cells give the time from a cold cache, nothing else
+        stamp_reading_times(times, cold)
+    elif times:
+        print("the run cache was not empty: the chapters' reading times are left as they were")
     return 0
 
 

@@ -76,6 +76,19 @@ def test_closest_points_agree_with_the_geometry():
     assert np.linalg.norm(p_obstacle - p_gripper) == pytest.approx(0.5 - 0.1 - 0.02)
 
 
+@pytest.mark.parametrize("centre_x", [0.09, 0.105])  # overlapping the disc; centre inside it
+def test_a_gripper_in_an_obstacle_is_told_the_way_out(centre_x):
+    """The disc at (0.2, 0) of radius 0.1: a gripper of radius 0.02 overlaps it at x = 0.09
+    (its nearest point inside) or at 0.105 (its centre inside). The pair must say
+    "in contact, out is -x", never "further in"."""
+    world = PlanarRope(n=10, obstacles=[(0.2, 0.0, 0.1)])
+    world._grippers[0]["body"].position = (centre_x, 0.0)
+    p_gripper, p_obstacle = world.closest(0)
+    out = p_gripper - p_obstacle
+    assert np.linalg.norm(out) < 1e-8 and out[0] < 0 and abs(out[1]) < 1e-12
+    np.testing.assert_allclose(p_obstacle, [0.1, 0.0, 0.0], atol=1e-9)
+
+
 def test_the_same_seed_gives_the_same_world():
     runs = []
     for seed in (3, 3, 4):

@@ -58,6 +58,8 @@ def built(tmp_path_factory):
     os.environ.update(http_proxy=dead, https_proxy=dead, HTTP_PROXY=dead, HTTPS_PROXY=dead)
     try:
         times, _ = site.build(root / "site", work=root / "work", notebooks=[chapter], log=None)
+        again, _ = site.build(root / "site", work=root / "work", notebooks=[chapter], log=None)
+        assert again == {}  # the second build executes nothing: its outputs come from the cache
     finally:
         for name in ("http_proxy", "https_proxy", "HTTP_PROXY", "HTTPS_PROXY"):
             os.environ.pop(name)
@@ -70,10 +72,10 @@ def test_the_site_has_its_pages_and_loads_nothing_from_the_network(built):
         assert (out / page).exists(), page
     assert (out / "searchindex.js").exists() and (out / "_static/mathjax/tex-chtml.js").exists()
     assert set(times) == {"00-a-test.ipynb"} and times["00-a-test.ipynb"] > 0
-    for page in out.rglob("*.html"):
-        text = page.read_text()
-        loads = re.findall(r'<(?:script|link|img|iframe)\b[^>]*(?:src|href)="(https?:[^"]*)"', text)
-        assert not loads, (page.name, loads)
+    assert site.external_loads(out) == []
+    (out / "bad.html").write_text('<script src="https://cdn.example/x.js"></script>')
+    assert site.external_loads(out) == [("bad.html", "https://cdn.example/x.js")]
+    (out / "bad.html").unlink()
     chapter = (out / "00-a-test.html").read_text()
     assert "reading mode" in chapter  # executed as a reader runs it, not short
     assert "make book" in chapter and "You can open the visualizer" not in chapter

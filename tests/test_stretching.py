@@ -63,6 +63,7 @@ def test_strain_is_the_largest_relative_stretch():
     assert dimrig.strain(points, D) == pytest.approx(0.4)  # the second half is 0.7 for 0.5
     assert dimrig.strain(chain(3, 1.0), D) == pytest.approx(0.0, abs=1e-12)
     assert dimrig.strain(chain(3, 0.5), D) == pytest.approx(-0.5)
+    assert dimrig.strain(np.zeros((3, 3)), D) == pytest.approx(-1.0)  # collapsed to a point
 
 
 def test_the_most_stretched_pair_is_named_with_its_strain():
@@ -73,3 +74,28 @@ def test_the_most_stretched_pair_is_named_with_its_strain():
     i, j, strain = limits.most_stretched(points)
     assert (i, j) == (2, 3) and strain == pytest.approx(1.0)  # 0.2 for a rest length of 0.1
     assert limits.strain(points) == strain
+
+
+@settings(max_examples=15, deadline=None)
+@given(seeds, st.sampled_from([1, 8 * 25 * 2, 8 * 25 * 7, 2**20]), st.sampled_from([0.0, 1e3]))
+def test_any_block_size_agrees_with_algorithm_1_even_when_every_pair_is_stretched(
+    seed, block_bytes, far
+):
+    """Blocks of 1, 2 or 7 rows (or one for all), the cloth stretched by half in every pair
+    or only here and there, and laid 1 km from the origin, where rounding would show."""
+    rng = np.random.default_rng(seed)
+    rest = grid(5, 0.4)
+    D = dimrig.geodesic_distances(rest)
+    limits = dimrig.stretching.StretchLimits(D, 0.005, block_bytes=block_bytes)
+    for points in (1.5 * rest, rest + rng.normal(scale=0.02, size=rest.shape)):
+        points = points + far
+        literal = reference.stretching_correction(
+            reference.euclidean_distance_matrix(points), D, 0.005, points
+        )
+        np.testing.assert_allclose(limits.correction(points), literal, atol=1e-9)
+        E = reference.euclidean_distance_matrix(points)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            strains = np.where(D > 0, (E - D) / D, -np.inf)
+        i, j, strain = limits.most_stretched(points)
+        assert i < j and strain == pytest.approx(strains.max(), abs=1e-9)
+        assert strains[i, j] == pytest.approx(strains.max(), abs=1e-9)

@@ -132,3 +132,11 @@ def test_coverage_names_the_targets_it_does_not_cover():
     uncovered = task.uncovered(points, task.targets(points))
     assert uncovered.tolist() == [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0]]
     assert task.coverage(points, task.targets(points)) == pytest.approx(1 / 3)
+
+
+def test_run_reports_its_progress_after_each_iteration():
+    from dimrig.experiments import planar_winding
+
+    calls = []
+    history = planar_winding(iterations=5, progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(1, 5), (2, 5), (3, 5), (4, 5), (5, 5)] and len(history) == 5

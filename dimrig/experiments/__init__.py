@@ -1,5 +1,6 @@
 """The paper's experiments, one function each, lengths in metres, at the paper's full lengths
-by default. Their scenes and targets are in `dimrig.scenes`, their users in `dimrig.users`."""
+by default. Their scenes and targets are in `dimrig.scenes`, their users in `dimrig.users`.
+Each that runs the main loop passes its `progress` (a progress bar, or None) to `dimrig.run`."""
 
 from .cloth import (
     cloth_spreading,

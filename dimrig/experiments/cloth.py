@@ -50,6 +50,7 @@ def cloth_spreading(
     rotation_scale=50.0,
     pinch=2,
     jitter=0.0,
+    progress=None,
 ):
     """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
 
@@ -101,7 +102,16 @@ def cloth_spreading(
             rotation=rotation,
             rotation_scale=rotation_scale,
         )
-        return run(world, task, controller, iterations, noise=noise, seed=seed, tuner=tuning)
+        return run(
+            world,
+            task,
+            controller,
+            iterations,
+            noise=noise,
+            seed=seed,
+            tuner=tuning,
+            progress=progress,
+        )
 
 
 def _settle(world, commands):
@@ -236,7 +246,7 @@ def folding_plan(n=14, height=0.8, size=CLOTH_SIZE, pause=40):
 
 
 def collaborative_folding(
-    *, user=None, iterations=2000, seed=0, n=14, pause=40, speed=0.003, **cloth
+    *, user=None, iterations=2000, seed=0, n=14, pause=40, speed=0.003, progress=None, **cloth
 ):
     """Fold a cloth twice with a user, by symmetry preservation (Section V.C).
 
@@ -252,7 +262,7 @@ def collaborative_folding(
         user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
     world, task, controller = collaborative_cloth(n, **cloth)
     with world:
-        return run(world, task, controller, iterations, seed=seed, user=user)
+        return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)
 
 
 def symmetry_recovery(errors):
@@ -293,7 +303,9 @@ def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
     ]
 
 
-def stretching_compensation(*, correction=True, iterations=2000, seed=0, n=14, **cloth):
+def stretching_compensation(
+    *, correction=True, iterations=2000, seed=0, n=14, progress=None, **cloth
+):
     """The user pulls the cloth past what it allows (Section V.D, Fig. 8).
 
     The set-up of `collaborative_cloth`, with the same symmetry task; the user follows
@@ -306,4 +318,4 @@ def stretching_compensation(*, correction=True, iterations=2000, seed=0, n=14, *
     user = ScriptedUser(stretching_plan(), speed=0.003)
     world, task, controller = collaborative_cloth(n, correction=correction, **cloth)
     with world:
-        return run(world, task, controller, iterations, seed=seed, user=user)
+        return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)

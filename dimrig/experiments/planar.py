@@ -21,6 +21,7 @@ def planar_winding(
     beta=200.0,
     alpha=0.01,
     covered=0.015,
+    progress=None,
 ):
     """Wind a planar rope around a disc with one gripper at its end: Section V.A in 2D.
 
@@ -31,7 +32,7 @@ def planar_winding(
     world = PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
     task = Coverage(winding_targets(disc), covered=covered)
     controller = Controller.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
-    return run(world, task, controller, iterations, noise=noise, seed=seed)
+    return run(world, task, controller, iterations, noise=noise, seed=seed, progress=progress)
 
 
 def rigidity_profile(twist, steps=8, **world_options):

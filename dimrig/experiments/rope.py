@@ -32,6 +32,7 @@ def rope_winding(
     alpha=0.003,
     covered=0.01,
     jitter=0.0,
+    progress=None,
 ):
     """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside its middle.
 
@@ -54,7 +55,16 @@ def rope_winding(
         controller = Controller.for_world(
             world, k=tuning.k if tuning else k, lam=lam, beta=beta, alpha=alpha, rotation=False
         )
-        return run(world, task, controller, iterations, noise=noise, seed=seed, tuner=tuning)
+        return run(
+            world,
+            task,
+            controller,
+            iterations,
+            noise=noise,
+            seed=seed,
+            tuner=tuning,
+            progress=progress,
+        )
 
 
 def cylinder_clearance(
@@ -84,6 +94,7 @@ def arm_winding(
     alpha=0.003,
     base=None,
     world=None,
+    progress=None,
 ):
     """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12;
     `scenes.ARM_BASE` by default): the same task and parameters, commands in joint space
@@ -101,7 +112,7 @@ def arm_winding(
         )
     try:
         arm = ArmController.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
-        return run(world, task, arm, iterations, seed=seed)
+        return run(world, task, arm, iterations, seed=seed, progress=progress)
     finally:
         if own:
             world.close()

@@ -34,10 +34,11 @@ def rope_run(quick, k=10.0, noise=0.0, seed=0):
     )
 
 
-def spreading_run(quick, k=14.0, noise=0.0, seed=0):
-    """A Run of experiments.cloth_spreading, the object laid within `JITTER` by the seed."""
+def spreading_run(quick, k=14.0, noise=0.0, seed=0, **options):
+    """A Run of experiments.cloth_spreading, the object laid within `JITTER` by the seed;
+    `options` are the experiment's other arguments (chapter 7 turns rotation off)."""
     return experiment_run(
-        "cloth_spreading", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER
+        "cloth_spreading", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER, **options
     )
 
 

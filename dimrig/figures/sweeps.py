@@ -272,8 +272,8 @@ class _NoBar:
 
 
 def _bar(total, label):
-    if not label:
-        return _NoBar()
+    if not label or os.environ.get("DIMRIG_UNATTENDED", "") not in ("", "0"):
+        return _NoBar()  # nobody watches a page being built: the line of counts stays
     try:
         from tqdm.auto import tqdm
     except ImportError:  # tqdm comes with the book's extra; without it, no bar

@@ -152,7 +152,11 @@ class PlanarRope:
         return poses
 
     def closest(self, g):
-        """(p_gripper, p_obstacle) for gripper g's nearest obstacle, from pymunk's queries."""
+        """(p_gripper, p_obstacle) for gripper g's nearest obstacle, from pymunk's queries.
+
+        A gripper that overlaps an obstacle gets a pair 1e-9 m apart along the direction out
+        of it (as in the pybullet worlds): in contact, where Algorithm 2 pushes it out at full
+        strength. Its own nearest point would lie inside, and push it further in."""
         if not self.obstacles:
             return None
         centre = self._grippers[g]["body"].position
@@ -162,6 +166,8 @@ class PlanarRope:
         on_obstacle = np.array([nearest.point.x, nearest.point.y, 0.0])
         # gradient points from the obstacle toward the query point (outward)
         outward = np.array([nearest.gradient.x, nearest.gradient.y, 0.0])
+        if nearest.distance < self.gripper_radius:
+            return on_obstacle + 1e-9 * outward, on_obstacle
         on_gripper = np.array([centre.x, centre.y, 0.0]) - self.gripper_radius * outward
         return on_gripper, on_obstacle
 

@@ -1,0 +1,130 @@
+"""Where one iteration of the main loop spends its time, per scale: the simulator, sensing,
+the controller, and the loop's own bookkeeping.
+
+    .venv/bin/python benchmarks/iteration.py [--iterations 20]
+
+Each case is the experiment's own world, task and controller (rope winding; cloth spreading
+at 15 x 15, 30 x 30 and 45 x 45 nodes), run by `dimrig.run` for a few iterations after the
+world has settled. The world and the controller are wrapped by timers: "simulator" is
+`move_grippers` (pybullet stepping the scene), "sensing" is `sense_points`,
+`gripper_poses` and `closest`, "controller" is `Controller.step` (Algorithm 3, lines
+7-18), and "bookkeeping" is the rest of the iteration (the task's targets and rho, the
+History's strain and coverage). Medians over the iterations, in milliseconds.
+"""
+
+import argparse
+import time
+from collections import defaultdict
+
+import numpy as np
+
+from dimrig import Controller, run
+from dimrig.experiments.cloth import CLOTH_SIZE, COVERED, LAM, _settle, corner_patch
+from dimrig.scenes import CYLINDER, ROPE_START, TABLE, TABLE_TOP, cylinder_targets, table_targets
+from dimrig.tasks import Coverage
+from dimrig.worlds import BulletCloth, BulletRope
+
+
+class Timed:
+    """`target` with the named methods timed into `spent[name]`, per iteration."""
+
+    def __init__(self, target, spent, kinds):
+        self._target, self._spent, self._kinds = target, spent, kinds
+
+    def __getattr__(self, name):
+        attribute = getattr(self._target, name)
+        if name not in self._kinds:
+            return attribute
+
+        def timed(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return attribute(*args, **kwargs)
+            finally:
+                self._spent[self._kinds[name]] += time.perf_counter() - start
+
+        return timed
+
+
+WORLD = {
+    "move_grippers": "simulator",
+    "sense_points": "sensing",
+    "gripper_poses": "sensing",
+    "closest": "sensing",
+}
+
+
+def cloth(n):
+    grasp = [corner_patch(n, corner, 2) for corner in (n * (n - 1), n * n - 1)]
+    world = BulletCloth(
+        n=n,
+        size=CLOTH_SIZE,
+        grasp=grasp,
+        table=TABLE,
+        corner=(-CLOTH_SIZE / 2, -0.6),
+        height=TABLE_TOP + 0.03,
+    )
+    _settle(world, 50)
+    controller = Controller.for_world(
+        world, k=14.0, lam=LAM, beta=400.0, alpha=0.002, rotation_scale=50.0
+    )
+    return world, Coverage(table_targets(), covered=COVERED), controller
+
+
+def rope():
+    world = BulletRope(cylinder=CYLINDER, start=ROPE_START)
+    controller = Controller.for_world(
+        world, k=10.0, lam=0.005, beta=200.0, alpha=0.003, rotation=False
+    )
+    return world, Coverage(cylinder_targets(), covered=0.01), controller
+
+
+def measure(make, iterations):
+    world, task, controller = make()
+    with world:
+        run(world, task, controller, 2)  # warm up the caches
+        totals = []
+        parts = defaultdict(list)
+        for _ in range(iterations):
+            spent = defaultdict(float)
+            timed_world = Timed(world, spent, WORLD)
+            timed_controller = Timed(controller, spent, {"step": "controller"})
+            start = time.perf_counter()
+            run(timed_world, task, timed_controller, 1)
+            total = time.perf_counter() - start
+            totals.append(total)
+            for name in ("simulator", "sensing", "controller"):
+                parts[name].append(spent[name])
+            parts["bookkeeping"].append(total - sum(spent.values()))
+        return (
+            len(world.rest_points),
+            np.median(totals),
+            {k: np.median(v) for k, v in parts.items()},
+        )
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--iterations", type=int, default=20)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[15, 30, 45])
+    args = parser.parse_args()
+    print(
+        "| case | P | iteration | simulator | sensing | controller | bookkeeping "
+        "| controller share |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    cases = [("rope winding", rope)] + [
+        (f"cloth {n} x {n}", lambda n=n: cloth(n)) for n in args.sizes
+    ]
+    for name, make in cases:
+        P, total, parts = measure(make, args.iterations)
+        ms = {k: f"{1e3 * v:.1f} ms" for k, v in parts.items()}
+        print(
+            f"| {name} | {P} | {1e3 * total:.1f} ms | {ms['simulator']} | {ms['sensing']} | "
+            f"{ms['controller']} | {ms['bookkeeping']} | "
+            f"{100 * parts['controller'] / total:.1f} % |"
+        )
+
+
+if __name__ == "__main__":
+    main()
