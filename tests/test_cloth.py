@@ -267,3 +267,17 @@ def test_the_widget_user_moves_its_gripper_and_the_robot_answers():
         user.done = False  # as if the fold went on: the robot let go, and the failure is shown
         plus_z.click()
         assert "ValueError: grasped[0] is empty" in status.value
+
+
+def test_the_cloth_options_reach_the_world():
+    """cloth_spreading passes the cloth's and the world's options on (PAPER_SCALE is built
+    of them): a stiffer cloth sags less over the same few iterations, and a wrong option is
+    refused by the world, not ignored."""
+    from dimrig.experiments.cloth import PAPER_SCALE
+
+    assert PAPER_SCALE["n"] == 45 and PAPER_SCALE["covered"] == 0.01
+    soft = cloth_spreading(n=6, iterations=2, stiffness=5.0)
+    stiff = cloth_spreading(n=6, iterations=2, stiffness=200.0)
+    assert stiff.stretch[-1] < soft.stretch[-1]
+    with pytest.raises(ValueError, match="dt"):
+        cloth_spreading(n=6, iterations=1, dt=-1.0)

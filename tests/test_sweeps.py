@@ -74,7 +74,8 @@ def test_the_code_version_follows_what_computes_and_not_what_draws(tmp_path):
     shutil.copytree(sweeps.ROOT, copy, ignore=shutil.ignore_patterns("__pycache__"))
     assert sweeps.source_version(copy) == sweeps.code_version()
     before = sweeps.source_version(copy)
-    for drawing in ("figures/rope.py", "figures/sweeps.py", "viz/curves.py", "__main__.py"):
+    drawing_and_reading = ("figures/rope.py", "figures/sweeps.py", "viz/curves.py", "__main__.py")
+    for drawing in (*drawing_and_reading, "site.py", "grading.py", "notebook.py"):
         with open(copy / drawing, "a") as file:
             file.write("# a drawing change\n")
     (copy / "figures" / "new_group.py").write_text("x = 1\n")

@@ -13,6 +13,15 @@ from ..worlds import BulletCloth
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
 LAM = 0.005  # Algorithm 1's lambda, 0.1 Bullet units (Sections V.B-D)
 COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (book/notes.md)
+# The paper's cloth, 45 x 45 nodes 1.1 cm apart, covering a target within 1 cm. With the 15 x 15
+# cloth's springs (40) and time step (1/240 s) it blows up in pybullet as it reaches the table
+# (measured 2026-12-14: strain 1300 ten commands in); a time step of 1/720 s keeps it whole,
+# and springs of 120 let it settle with no pair past lambda (0 of 2 049 300; 1.1 % at 40). The
+# sub-steps give a command the same simulated time as at 15 x 15 (30 x 1/720 = 10 x 1/240 s).
+# It costs about 2.6 s an iteration on this project's machine, 18 minutes a 400-iteration run.
+PAPER_SCALE = dict(
+    n=45, covered=0.01, stiffness=120.0, dt=1.0 / 720.0, steps_per_command=12, settle_steps=18
+)
 GRIPPER_RADIUS = 0.005
 
 
@@ -51,6 +60,7 @@ def cloth_spreading(
     pinch=2,
     jitter=0.0,
     progress=None,
+    **cloth,
 ):
     """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
 
@@ -75,8 +85,9 @@ def cloth_spreading(
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
     with 1 cm). 400 iterations by default. `jitter` (metres) moves
     where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
-    (`dimrig.tuning`). Returns the History, whose `coverage` is the fraction of the table's
-    targets covered.
+    (`dimrig.tuning`). `cloth` goes to `BulletCloth` (its mass, stiffness, and the world's
+    dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the paper's 45 x 45 cloth.
+    Returns the History, whose `coverage` is the fraction of the table's targets covered.
     """
     task = Coverage(table_targets(), covered=covered)
     grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
@@ -90,6 +101,7 @@ def cloth_spreading(
         height=TABLE_TOP + 0.03,
         seed=seed,
         jitter=jitter,
+        **cloth,
     ) as world:
         _settle(world, 50)
         tuning = tuner(k, seed)

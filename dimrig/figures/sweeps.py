@@ -25,8 +25,18 @@ from pathlib import Path
 PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
 ROOT = Path(__file__).resolve().parents[1]  # the dimrig package
 # What does not change what a run computes, by its first part below ROOT: the figures
-# (drawing, the command line, this module), viewing, grading.
-NOT_COMPUTING = ("figures", "__main__.py", "viz", "exercises")
+# (drawing, the command line, this module), viewing, the exercises and grading, the teacher's
+# edition, the site and the chapters' switch.
+NOT_COMPUTING = (
+    "figures",
+    "__main__.py",
+    "viz",
+    "exercises",
+    "grading.py",
+    "edition.py",
+    "site.py",
+    "notebook.py",
+)
 # The process pool's start method, chosen rather than left to the platform: fork() in a
 # parent with threads may deadlock (Python 3.13 warns, 3.14 no longer defaults to it). Spawn:
 # each worker starts a fresh interpreter and imports the run's function by name (`_call` and
