@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 from .exercises import solutions
-from .grading import REGISTRY
+from .submission import REGISTRY
 
 BOOK = Path(__file__).resolve().parent.parent / "book"
 ANSWERS = Path(__file__).resolve().parent / "exercises" / "answers"

@@ -18,10 +18,15 @@ def test_mode():
     return os.environ.get("DIMRIG_TEST", "") not in ("", "0")
 
 
+def unattended():
+    """True while `make site` or the teacher's edition executes the chapters (DIMRIG_UNATTENDED
+    set): nobody watches a live view or a progress bar, or presses a button."""
+    return os.environ.get("DIMRIG_UNATTENDED", "") not in ("", "0")
+
+
 def interactive():
-    """True when a person runs the chapter: not in the tests, and not while `make site` or
-    the teacher's edition executes it, where nobody watches a live view or presses a button."""
-    return not test_mode() and os.environ.get("DIMRIG_UNATTENDED", "") in ("", "0")
+    """True when a person runs the chapter: not in the tests, and not unattended."""
+    return not test_mode() and not unattended()
 
 
 def progress_bar(label):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from dimrig import edition, exercises
-from dimrig.grading import REGISTRY
+from dimrig.submission import REGISTRY
 
 
 def _defined(notebook, name):

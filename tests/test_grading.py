@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from dimrig import grading
+from dimrig import grading, submission
 from dimrig.exercises import solutions
 
 BOOK = Path(__file__).resolve().parent.parent / "book"
@@ -30,7 +30,7 @@ def test_the_registry_matches_the_chapters():
             (f"{chapter:02d}.{n}", name, checker)
             for n, (checker, name) in zip(checked, calls, strict=True)
         ]
-    registry = {c: [entry[:3] for entry in entries] for c, entries in grading.REGISTRY.items()}
+    registry = {c: [entry[:3] for entry in entries] for c, entries in submission.REGISTRY.items()}
     assert registry == found
 
 
@@ -40,7 +40,7 @@ def test_the_registry_points_are_the_checkers():
     def broken(*args):
         raise KeyError("oops")
 
-    for entries in grading.REGISTRY.values():
+    for entries in submission.REGISTRY.values():
         for _, _, checker, points in entries:
             assert getattr(exercises, checker)(broken).max_points == points, checker
 
@@ -154,7 +154,7 @@ def test_extraction_keeps_imports_constants_and_the_function_only():
     stub = "def rigidity(D, grasped, k):\n    return Y * np.ones((len(D), len(grasped)))\n"
     cells = ["%time x = 1\nW = 3\nY = 2 * W\nUNUSED = 4\nZ = len('a')\n", "1 +"]
     notebook = json.loads(notebook_with(stub, cells))
-    code, defined, broken = grading.extract(notebook, {"rigidity"})
+    code, defined, broken = submission.extract(notebook, {"rigidity"})
     assert defined == {"rigidity"} and broken == 1
     assert "import numpy as np" in code and "Y = 2 * W" in code and "W = 3" in code
     assert "UNUSED" not in code and "Z = " not in code and "print(" not in code
@@ -162,10 +162,10 @@ def test_extraction_keeps_imports_constants_and_the_function_only():
 
 
 def test_the_chapter_comes_from_the_name_or_the_functions():
-    assert grading.chapter_of("01-alice.ipynb", set()) == 1
-    assert grading.chapter_of("alice.ipynb", {"ucb1_index"}) == 10
-    with pytest.raises(grading.NotGradable):
-        grading.chapter_of("alice.ipynb", set())
+    assert submission.chapter_of("01-alice.ipynb", set()) == 1
+    assert submission.chapter_of("alice.ipynb", {"ucb1_index"}) == 10
+    with pytest.raises(submission.NotGradable):
+        submission.chapter_of("alice.ipynb", set())
 
 
 def test_thirty_right_submissions_on_two_jobs(tmp_path):

@@ -12,7 +12,8 @@ import pytest
 
 from dimrig.experiments import cloth_spreading, rope_winding
 from dimrig.scenes import CYLINDER, FLOOR, TABLE_BOX, cylinder_targets, table_targets
-from dimrig.viz.scene import MeshcatView, frame_camera, grid_faces, save_replay
+from dimrig.viz.replay import frame_camera, grid_faces, save_replay
+from dimrig.viz.scene import MeshcatView
 
 CHROMIUM = shutil.which("chromium")
 needs_chromium = pytest.mark.skipif(

@@ -31,7 +31,7 @@ CHAPTER = {
                 "from dimrig.experiments import rope_winding\n"
                 "from dimrig.notebook import replay_path, test_mode\n"
                 "from dimrig.scenes import CYLINDER\n"
-                "from dimrig.viz.scene import show_replay\n"
+                "from dimrig.viz.replay import show_replay\n"
                 "print('reading mode' if not test_mode() else 'test mode')\n"
                 "history = rope_winding(iterations=3)\n"
                 "plt.plot(history.errors)\n"

@@ -24,7 +24,7 @@ def draw_fig5(out, quick, results):
     from table points to their closest cloth points, a replay page, and numbers over seeds."""
     from ..experiments import table_clearance
     from ..experiments.cloth import COVERED
-    from ..viz.scene import save_replay
+    from ..viz.replay import save_replay
     from ..viz.snapshots import coverage_lines, snapshot_strip
 
     history = results[0]

@@ -14,7 +14,7 @@ def draw_fig2(out, quick, results):
     """Fig. 2: snapshots of the rope winding around the cylinder (the first seed), a replay
     page, and its numbers over every seed."""
     from ..experiments import cylinder_clearance
-    from ..viz.scene import save_replay
+    from ..viz.replay import save_replay
     from ..viz.snapshots import snapshot_strip
 
     history = results[0]

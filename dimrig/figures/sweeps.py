@@ -33,6 +33,7 @@ NOT_COMPUTING = (
     "viz",
     "exercises",
     "grading.py",
+    "submission.py",
     "edition.py",
     "site.py",
     "notebook.py",
@@ -282,7 +283,9 @@ class _NoBar:
 
 
 def _bar(total, label):
-    if not label or os.environ.get("DIMRIG_UNATTENDED", "") not in ("", "0"):
+    from ..notebook import unattended
+
+    if not label or unattended():
         return _NoBar()  # nobody watches a page being built: the line of counts stays
     try:
         from tqdm.auto import tqdm

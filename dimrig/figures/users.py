@@ -45,7 +45,7 @@ def _symmetry(history):
 def draw_fig6(out, quick, results):
     """Fig. 6: the collaborative folding, with the plane of symmetry and the robot's points
     coloured by the distance to their match; and a replay page."""
-    from ..viz.scene import save_replay
+    from ..viz.replay import save_replay
     from ..viz.snapshots import USER_AND_ROBOT, snapshot_strip, symmetry_marks
 
     (history,) = results
@@ -144,7 +144,7 @@ def draw_fig8(out, quick, results):
     strain over time with and without it."""
     import matplotlib.pyplot as plt
 
-    from ..viz.scene import save_replay
+    from ..viz.replay import save_replay
     from ..viz.snapshots import USER_AND_ROBOT, snapshot_strip, symmetry_marks
 
     runs = dict(zip((True, False), results, strict=True))

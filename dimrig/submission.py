@@ -1,0 +1,140 @@
+"""What of a submitted chapter notebook is graded, decided from the notebook alone.
+
+Which exercises a submission has comes from `REGISTRY` (data here, never from the
+submission): its chapter is the leading number of the file's name (`01-alice.ipynb`,
+`3_bob.ipynb`); a name without one gets the chapter whose registered functions it defines
+(all of them, and only one chapter may match). From the code cells only these are kept,
+parsed with `ast` (lines starting with `%` or `!` are dropped first; a cell that still does
+not parse is skipped): top-level imports (except of `dimrig.exercises.solutions`), top-level
+assignments, read by the functions, of names whose values make no calls, and every top-level
+`def` (the registered functions and the reader's helpers; the last of a name wins), without its
+decorators. Other statements and printed output do not count.
+"""
+
+import ast
+import re
+from pathlib import Path
+
+# chapter -> [(exercise id, the function the reader defines, its checker, its points)]
+REGISTRY = {
+    1: [("01.1", "rigidity", "check_rigidity", 1.0)],
+    2: [("02.1", "rotation_block", "check_rotation_block", 1.0)],
+    3: [("03.1", "stretching_correction", "check_stretching_correction", 3.0)],
+    4: [("04.1", "null_space_projector", "check_null_space_projector", 1.0)],
+    5: [("05.1", "coverage_desired", "check_coverage_desired", 2.0)],
+    6: [("06.1", "cylinder_targets_by_hand", "check_cylinder_targets", 2.0)],
+    7: [("07.1", "table_targets_by_hand", "check_table_targets", 2.0)],
+    8: [("08.1", "reflection", "check_reflection", 2.0)],
+    9: [("09.1", "strain_by_hand", "check_strain", 3.0)],
+    10: [("10.1", "ucb1_index", "check_ucb1_normal_index", 2.0)],
+    11: [("11.1", "finite_difference_column", "check_finite_difference_column", 1.0)],
+    12: [("12.1", "chained_jacobian", "check_chained_jacobian", 1.0)],
+}
+
+SOLUTIONS = "dimrig.exercises.solutions"
+
+
+class NotGradable(Exception):
+    """A submission that gets one error row: unreadable, not a notebook, unknown chapter."""
+
+
+def _cells(notebook):
+    """The code cells' sources, magics and shell lines dropped."""
+    if not isinstance(notebook, dict) or not isinstance(notebook.get("cells"), list):
+        raise NotGradable("not a notebook (no list of cells)")
+    for cell in notebook["cells"]:
+        if not isinstance(cell, dict) or cell.get("cell_type") != "code":
+            continue
+        source = cell.get("source", "")
+        source = "".join(source) if isinstance(source, list) else str(source)
+        lines = [line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))]
+        yield "\n".join(lines)
+
+
+def _is_solutions(module):
+    return module == SOLUTIONS or module.startswith(SOLUTIONS + ".")
+
+
+def _keep_import(node):
+    """The import without its aliases of the teacher's solutions, or None."""
+    if isinstance(node, ast.Import):
+        node.names = [a for a in node.names if not _is_solutions(a.name)]
+    else:
+        if node.level or _is_solutions(node.module or ""):
+            return None
+        if node.module == "dimrig.exercises":
+            node.names = [a for a in node.names if a.name not in ("solutions", "*")]
+    return node if node.names else None
+
+
+def _calls_nothing(assignment):
+    """Whether an assignment's value is constant: names, attributes, literals; no calls."""
+    if getattr(assignment, "value", None) is None:
+        return False
+    allowed = (ast.Constant, ast.Name, ast.Attribute, ast.Subscript, ast.BinOp, ast.UnaryOp)
+    allowed += (ast.Tuple, ast.List, ast.Dict, ast.Set, ast.Slice, ast.Load, ast.Store)
+    allowed += (ast.operator, ast.unaryop)
+    return all(isinstance(n, allowed) for n in ast.walk(assignment.value))
+
+
+def extract(notebook, names):
+    """(source of the kept statements, names of the functions defined, cells that did not
+    parse) from a notebook given as a dict."""
+    kept, defined, broken = [], set(), 0
+    for source in _cells(notebook):
+        try:
+            tree = ast.parse(source)
+        except (SyntaxError, ValueError):
+            broken += 1
+            continue
+        for node in tree.body:
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                node = _keep_import(node)
+            elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                node.decorator_list = []  # a definition runs nothing: helpers are kept too
+                if node.name in names:
+                    defined.add(node.name)
+            elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                if not all(isinstance(t, ast.Name) for t in targets) or not _calls_nothing(node):
+                    continue
+            else:
+                continue
+            if node is not None:
+                kept.append(node)
+    # only the constants the functions read, and the constants those read
+    constants = [n for n in kept if isinstance(n, (ast.Assign, ast.AnnAssign))]
+    reads = [{n.id for n in ast.walk(node) if isinstance(n, ast.Name)} for node in kept]
+    used = set().union(*(r for node, r in zip(kept, reads, strict=True) if node not in constants))
+    grown = True
+    while grown:
+        grown = False
+        for node in constants:
+            more = {n.id for n in ast.walk(node.value) if isinstance(n, ast.Name)}
+            if _assigns(node) & used and not more <= used:
+                used, grown = used | more, True
+    kept = [n for n in kept if n not in constants or _assigns(n) & used]
+    return "\n\n".join(ast.unparse(n) for n in kept) + "\n", defined, broken
+
+
+def _assigns(node):
+    targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+    return {t.id for t in targets}
+
+
+def chapter_of(path, defined_names):
+    """The submission's chapter: its file name's leading number, else the one chapter whose
+    registered functions it all defines."""
+    match = re.match(r"(\d+)(?!\d)", Path(path).name)
+    if match and int(match.group(1)) in REGISTRY:
+        return int(match.group(1))
+    fits = [
+        chapter
+        for chapter, entries in REGISTRY.items()
+        if all(name in defined_names for _, name, _, _ in entries)
+    ]
+    if len(fits) == 1:
+        return fits[0]
+    if match:
+        raise NotGradable(f"no checked exercises in chapter {match.group(1)}")
+    raise NotGradable("unknown chapter: name the file NN-....ipynb after its chapter")
