@@ -5,10 +5,13 @@ VENV := .venv
 PY := $(VENV)/bin/python
 INSTALLED := $(VENV)/.installed
 
-.PHONY: figures test book site lint bench clean
+.PHONY: figures figures-paper-scale test book site lint bench clean
 
 figures: $(INSTALLED)
 	$(PY) -m dimrig figures
+
+figures-paper-scale: $(INSTALLED)
+	$(PY) -m dimrig figures --paper-scale
 
 test: $(INSTALLED)
 	$(PY) -m pytest

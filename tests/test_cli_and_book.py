@@ -62,3 +62,49 @@ def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
     # each made figure's comparison with the paper, computed from its runs, is kept too
     assert index.count("- **fig1**: ") == 1 and index.count("- **fig4**: ") == 1
     assert "- **fig5**" not in index
+
+
+def test_paper_scale_figures_are_made_only_when_asked():
+    from dimrig.figures.cli import _parse
+
+    scaled = ["fig5-paper-scale", "fig7-paper-scale"]
+    assert _parse(["--paper-scale"])[1].only == scaled
+    assert not set(scaled) & set(_parse([])[1].only)
+    assert _parse(["--paper-scale", "--only", "fig7"])[1].only == ["fig7-paper-scale"]
+
+
+def test_paper_scale_runs_are_the_paper_s_cloth_and_share_fig5_with_fig7():
+    from dimrig.experiments.cloth import PAPER_SCALE
+    from dimrig.figures.cloth import fig5_paper_runs, fig7_paper_runs
+
+    runs = fig7_paper_runs(False)
+    assert len(runs) == 6  # three noise levels, two seeds
+    assert all(run.kwargs["n"] == 45 and run.kwargs["covered"] == 0.01 for run in runs)
+    assert all(run.kwargs[key] == value for run in runs for key, value in PAPER_SCALE.items())
+    noise_free = {run.key() for run in runs if run.kwargs["noise"] == 0.0}
+    assert {run.key() for run in fig5_paper_runs(False)} == noise_free  # computed once
+
+
+def test_paper_scale_figures_go_to_their_own_files_and_say_their_scale(tmp_path):
+    """Drawn from two short runs of a 5 x 5 cloth: the drawing reads the scale and the
+    coverage radius from the runs and its options, not from the 15 x 15 defaults."""
+    from dimrig.experiments import cloth_spreading
+    from dimrig.figures.cloth import draw_fig5_paper, draw_fig7_paper
+
+    results = [
+        cloth_spreading(n=5, iterations=4, noise=noise, covered=0.01, seed=0)
+        for noise in (0.0, 0.02)
+    ]
+    paths, shows, differs = draw_fig5_paper(tmp_path, True, results[:1])
+    assert [p.name for p in paths] == [
+        "fig5-cloth-spreading-paper-scale.png",
+        "fig5-cloth-spreading-paper-scale.npz",
+        "fig5-cloth-spreading-paper-scale-replay.html",
+    ]
+    assert "5 x 5 nodes" in shows and "within 1 cm" in shows and "within 1 cm" in differs
+    paths, shows, differs = draw_fig7_paper(tmp_path, True, results)
+    assert [p.name for p in paths] == [
+        "fig7-cloth-spreading-noise-paper-scale.png",
+        "fig7-cloth-spreading-noise-paper-scale.npz",
+    ]
+    assert "20 mm" in shows and "5 x 5 nodes" in differs

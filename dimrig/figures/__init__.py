@@ -15,7 +15,16 @@ seeds, with their range), so that no sentence outlives its data.
 from dataclasses import dataclass
 
 from .beyond import draw_ext1, draw_ext2, fd_runs, tuning_runs
-from .cloth import draw_fig5, draw_fig7, fig5_runs, fig7_runs
+from .cloth import (
+    draw_fig5,
+    draw_fig5_paper,
+    draw_fig7,
+    draw_fig7_paper,
+    fig5_paper_runs,
+    fig5_runs,
+    fig7_paper_runs,
+    fig7_runs,
+)
 from .planar import draw_fig1, fig1_runs
 from .rope import (
     draw_fig2,
@@ -42,6 +51,7 @@ class Figure:
     # draw(out, quick, results) -> (written paths, what ours shows, how it compares with the
     # paper's): the two sentences computed from the results
     draw: object
+    paper_scale: bool = False  # made by --paper-scale only (the 45 x 45 cloth), not by default
 
 
 FIGURES = [
@@ -100,6 +110,22 @@ FIGURES = [
         "experiments.stretching_compensation (chapter 9)",
         fig8_runs,
         draw_fig8,
+    ),
+    Figure(
+        "fig5-paper-scale",
+        "Snapshots of the cloth spreading across a table (at the paper's 45 x 45 nodes)",
+        "experiments.cloth_spreading(**PAPER_SCALE), `--paper-scale` (chapter 7)",
+        fig5_paper_runs,
+        draw_fig5_paper,
+        paper_scale=True,
+    ),
+    Figure(
+        "fig7-paper-scale",
+        "Cloth spreading: rho against iteration for several noise levels (at 45 x 45 nodes)",
+        "experiments.cloth_spreading(**PAPER_SCALE), `--paper-scale` (chapter 7)",
+        fig7_paper_runs,
+        draw_fig7_paper,
+        paper_scale=True,
     ),
     Figure(
         "ext1",

@@ -45,12 +45,22 @@ def _parse(argv):
     parser.add_argument(
         "--cache", default=".cache/runs", help="where results are kept (default: .cache/runs)"
     )
+    parser.add_argument(
+        "--paper-scale",
+        action="store_true",
+        help="the cloth figures at the paper's 45 x 45 nodes, into their own files (hours)",
+    )
     args = parser.parse_args(argv)
     known = [figure.name for figure in FIGURES]
     if args.only is None:
-        args.only = known
+        args.only = [f.name for f in FIGURES if f.paper_scale == args.paper_scale]
     else:
         args.only = [name.strip() for name in args.only.split(",") if name.strip()]
+        if args.paper_scale:  # --paper-scale --only fig7 means fig7-paper-scale
+            scaled = {f.name for f in FIGURES if f.paper_scale}
+            args.only = [
+                f"{n}-paper-scale" if f"{n}-paper-scale" in scaled else n for n in args.only
+            ]
         unknown = [name for name in args.only if name not in known]
         if unknown or not args.only:
             parser.error(

@@ -1,16 +1,32 @@
 """Figs. 5 and 7: the cloth spreading across the table (chapter 7): snapshots, and rho and
-the coverage against iteration for the sensor noise."""
+the coverage against iteration for the sensor noise; at our 15 x 15 nodes, and with
+`--paper-scale` at the paper's 45 x 45 (`experiments.cloth.PAPER_SCALE`) into their own files."""
+
+from functools import partial
 
 import numpy as np
 
+from ..experiments.cloth import COVERED, PAPER_SCALE
 from ..scenes import TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
 from .output import bands, median_range, save
-from .runs import SEEDS, by_value, every_seed, spreading_run
+from .runs import PAPER_SEEDS, SEEDS, by_value, every_seed, spreading_run
 
 fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
+PAPER_STEM = (
+    "-paper-scale"  # the files of the --paper-scale figures: fig5-cloth-spreading-paper-scale.png
+)
 
 
-def _uncovered_far(history, covered=0.03):
+def paper_scale_run(quick, noise=0.0, seed=0):
+    """A Run of the cloth spreading at the paper's 45 x 45 nodes and 1 cm coverage radius."""
+    return spreading_run(quick, noise=noise, seed=seed, **PAPER_SCALE)
+
+
+def fig5_paper_runs(quick):
+    return [paper_scale_run(quick, seed=seed) for seed in PAPER_SEEDS[quick]]
+
+
+def _uncovered_far(history, covered):
     """The fraction of the table's targets left uncovered at the end that lie in its far
     quarter (y > 0.1 m), where the grippers are."""
     from ..tasks import Coverage
@@ -19,11 +35,12 @@ def _uncovered_far(history, covered=0.03):
     return float(np.mean(uncovered[:, 1] > TABLE_HALF / 2)) if len(uncovered) else 0.0
 
 
-def draw_fig5(out, quick, results):
+def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, every=4):
     """Fig. 5: snapshots of the cloth spreading across the table (the first seed), with lines
-    from table points to their closest cloth points, a replay page, and numbers over seeds."""
+    from table points to their closest cloth points, a replay page (one frame in `every`),
+    and numbers over seeds. `stem` ends the files' names; `covered` is the runs' coverage
+    radius and `seeds` their seeds."""
     from ..experiments import table_clearance
-    from ..experiments.cloth import COVERED
     from ..viz.replay import save_replay
     from ..viz.snapshots import coverage_lines, snapshot_strip
 
@@ -32,43 +49,48 @@ def draw_fig5(out, quick, results):
     n = round(np.sqrt(history.points.shape[1]))
     frames = sorted({round(f) for f in np.linspace(0, len(history) - 1, 5)})
     fig = snapshot_strip(history, frames, grid=n, decorate=lines, azimuth=-120)
-    png = save(fig, out / "fig5-cloth-spreading.png")
-    data = out / "fig5-cloth-spreading.npz"
+    png = save(fig, out / f"fig5-cloth-spreading{stem}.png")
+    data = out / f"fig5-cloth-spreading{stem}.npz"
     np.savez_compressed(
         data,
         errors=np.stack([h.errors for h in results]),
         coverage=np.stack([h.coverage for h in results]),
         commands=history.commands,
+        stretch=np.stack([h.stretch for h in results]),
     )
     replay = save_replay(
-        out / "fig5-cloth-spreading-replay.html",
+        out / f"fig5-cloth-spreading{stem}-replay.html",
         history,
-        every=4,
+        every=every,
         grid=n,
         boxes=[TABLE_BOX],
         targets=table_targets(),
-        covered=COVERED,
+        covered=covered,
     )
     start = [h.coverage[0] for h in results]
     end = [h.coverage[-1] for h in results]
     # How far each gripper turned: the sum of its steps' rotation angles (|w| of each twist).
     turned = np.degrees(np.linalg.norm(history.commands[:, :, 3:], axis=2).sum(axis=0))
-    far = [_uncovered_far(h) for h in results]
+    far = [_uncovered_far(h, covered) for h in results]
+    strain = [h.stretch[1:].max() for h in results]  # row 0 is the settled cloth, before control
     grippers_far = all(np.all(h.gripper_poses[-1, :, 1, 3] > TABLE_HALF / 2) for h in results)
     shows = (
-        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, median (range) over "
-        f"{len(results)} seeds: {median_range(start, 0, 100)} % of the table covered at the "
+        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, a target covered within "
+        f"{100 * covered:.0f} cm, median (range) over {len(results)} seeds: "
+        f"{median_range(start, 0, 100)} % of the table covered at the "
         f"start, {median_range(end, 0, 100)} % at the end (rho "
         f"{median_range([h.errors[0] for h in results], 0)} -> "
         f"{median_range([h.errors[-1] for h in results], 0)} m); the grippers stay at least "
         f"{1000 * min(table_clearance(h).min() for h in results):.1f} mm from the table; each "
         f"gripper pinches 2 x 2 nodes and turns through "
         + " and ".join(f"{angle:.0f}" for angle in turned)
-        + f" degrees in all (the sum of its steps' rotation angles, seed {SEEDS[quick][0]})"
+        + f" degrees in all (the sum of its steps' rotation angles, seed {seeds[quick][0]}); "
+        f"the largest strain of any pair during control {median_range(strain, 0, 100)} %"
     )
     differs = (
-        f"the paper's cloth covered the table at low noise; ours, at the paper's k = 14 /m and "
-        f"no noise, covers {median_range(end, 0, 100)} % of it; of the targets left uncovered, "
+        f"the paper's cloth covered the table at low noise; ours, {n} x {n} nodes at the "
+        f"paper's k = 14 /m and no noise, covers {median_range(end, 0, 100)} % of it within "
+        f"{100 * covered:.0f} cm; of the targets left uncovered, "
         f"{median_range(far, 0, 100)} % lie in the table's far quarter (y > {TABLE_HALF / 2} m)"
         + (", where both grippers end in every seed" if grippers_far else "")
     )
@@ -79,6 +101,12 @@ def _cloth_sigmas(quick):
     return [0.0, 0.01] if quick else [0.0, 0.005, 0.01, 0.02]
 
 
+def _paper_sigmas(quick):
+    """Three noise levels at 45 x 45, not four, for the time: none, 10 mm and 20 mm, where
+    the paper's cloth diverged."""
+    return [0.0, 0.02] if quick else [0.0, 0.01, 0.02]
+
+
 def fig7_runs(quick):
     return [
         spreading_run(quick, noise=s, seed=seed)
@@ -87,15 +115,25 @@ def fig7_runs(quick):
     ]
 
 
-def draw_fig7(out, quick, results):
-    """Fig. 7: cloth spreading, rho (and coverage) against iteration by noise level."""
-    sigmas, seeds = _cloth_sigmas(quick), SEEDS[quick]
+def fig7_paper_runs(quick):
+    return [
+        paper_scale_run(quick, noise=s, seed=seed)
+        for s in _paper_sigmas(quick)
+        for seed in PAPER_SEEDS[quick]
+    ]
+
+
+def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS):
+    """Fig. 7: cloth spreading, rho (and coverage) against iteration by noise level.
+    `sigmas(quick)` are the runs' noise levels, `seeds` their seeds, `stem` ends the files'
+    names."""
+    sigmas, seeds = sigmas(quick), seeds[quick]
     curves = by_value(sigmas, results, seeds)
     covered = np.array([100 * h.coverage for h in results]).reshape(len(sigmas), len(seeds), -1)
     coverage = dict(zip(sigmas, covered, strict=True))
     png, data = bands(
         out,
-        "fig7-cloth-spreading-noise",
+        f"fig7-cloth-spreading-noise{stem}",
         curves,
         lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
         extra=(coverage, "table covered (%)"),
@@ -113,11 +151,19 @@ def draw_fig7(out, quick, results):
     high = sigmas[-1]
     medians = [np.median(coverage[s][:, -1]) for s in sigmas]
     falling = bool(np.all(np.diff(medians) <= 0))
+    n = round(np.sqrt(results[0].points.shape[1]))
     differs = (
-        f"the paper's cloth diverged at high noise; ours diverged (ended with rho above its "
-        f"start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; the median "
+        f"the paper's cloth diverged at high noise; ours, {n} x {n} nodes, diverged (ended with "
+        f"rho above its start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; "
+        f"the median "
         f"final coverage {'falls' if falling else 'does not fall steadily'} with noise, from "
         f"{median_range(coverage[sigmas[0]][:, -1], 0)} % without it to "
         f"{median_range(coverage[high][:, -1], 0)} % at {1000 * high:.0f} mm"
     )
     return [png, data], shows, differs
+
+
+draw_fig5_paper = partial(
+    draw_fig5, stem=PAPER_STEM, covered=PAPER_SCALE["covered"], seeds=PAPER_SEEDS, every=8
+)
+draw_fig7_paper = partial(draw_fig7, stem=PAPER_STEM, sigmas=_paper_sigmas, seeds=PAPER_SEEDS)

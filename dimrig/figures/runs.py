@@ -11,6 +11,9 @@ from . import sweeps
 
 SEEDS = {False: [0, 1, 2, 3, 4], True: [0, 1]}  # full, quick: Figs. 2-5, 7 and ext1
 FD_SEEDS = {False: [0, 1, 2], True: [0, 1]}  # ext2: each of its studies restarts a world 60 times
+# --paper-scale: the 45 x 45 cloth costs about 18 minutes a 400-iteration run (2.6 s an
+# iteration), so its figures have two seeds, not five
+PAPER_SEEDS = {False: [0, 1], True: [0]}
 JITTER = 0.005  # metres: where the object is laid, drawn per seed
 ITERATIONS = {"rope_winding": (800, 40), "cloth_spreading": (400, 120)}  # full, quick
 
