@@ -4,7 +4,8 @@ the controller, and the loop's own bookkeeping.
     .venv/bin/python benchmarks/iteration.py [--iterations 20]
 
 Each case is the experiment's own world, task and controller (rope winding; cloth spreading
-at 15 x 15, 30 x 30 and 45 x 45 nodes), run by `dimrig.run` for a few iterations after the
+at 15 x 15 and 30 x 30 nodes, and the paper's 45 x 45 as `--paper-scale` runs it,
+`experiments.cloth.PAPER_SCALE`), run by `dimrig.run` for a few iterations after the
 world has settled. The world and the controller are wrapped by timers: "simulator" is
 `move_grippers` (pybullet stepping the scene), "sensing" is `sense_points`,
 `gripper_poses` and `closest`, "controller" is `Controller.step` (Algorithm 3, lines
@@ -19,7 +20,7 @@ from collections import defaultdict
 import numpy as np
 
 from dimrig import Controller, run
-from dimrig.experiments.cloth import CLOTH_SIZE, COVERED, LAM, _settle, corner_patch
+from dimrig.experiments.cloth import CLOTH_SIZE, COVERED, LAM, PAPER_SCALE, _settle, corner_patch
 from dimrig.scenes import CYLINDER, ROPE_START, TABLE, TABLE_TOP, cylinder_targets, table_targets
 from dimrig.tasks import Coverage
 from dimrig.worlds import BulletCloth, BulletRope
@@ -54,7 +55,8 @@ WORLD = {
 }
 
 
-def cloth(n):
+def cloth(n, covered=COVERED, **options):
+    """The spreading cloth of n x n nodes; `options` go to BulletCloth (PAPER_SCALE's)."""
     grasp = [corner_patch(n, corner, 2) for corner in (n * (n - 1), n * n - 1)]
     world = BulletCloth(
         n=n,
@@ -63,12 +65,13 @@ def cloth(n):
         table=TABLE,
         corner=(-CLOTH_SIZE / 2, -0.6),
         height=TABLE_TOP + 0.03,
+        **options,
     )
     _settle(world, 50)
     controller = Controller.for_world(
         world, k=14.0, lam=LAM, beta=400.0, alpha=0.002, rotation_scale=50.0
     )
-    return world, Coverage(table_targets(), covered=COVERED), controller
+    return world, Coverage(table_targets(), covered=covered), controller
 
 
 def rope():
@@ -106,7 +109,7 @@ def measure(make, iterations):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iterations", type=int, default=20)
-    parser.add_argument("--sizes", type=int, nargs="+", default=[15, 30, 45])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[15, 30])
     args = parser.parse_args()
     print(
         "| case | P | iteration | simulator | sensing | controller | bookkeeping "
@@ -116,6 +119,7 @@ def main():
     cases = [("rope winding", rope)] + [
         (f"cloth {n} x {n}", lambda n=n: cloth(n)) for n in args.sizes
     ]
+    cases.append(("cloth 45 x 45, PAPER_SCALE", lambda: cloth(**PAPER_SCALE)))
     for name, make in cases:
         P, total, parts = measure(make, args.iterations)
         ms = {k: f"{1e3 * v:.1f} ms" for k, v in parts.items()}

@@ -33,6 +33,11 @@ class ArmController:
     def __init__(self, controller, arm_jacobian, joints, limits, max_joint_step=0.05):
         if controller.n_grippers != 1:
             raise ValueError(f"an arm has one gripper; the controller has {controller.n_grippers}")
+        if getattr(controller.model, "learns", True):
+            raise ValueError(
+                "controller: its model learns from twists, and an arm's commands are joint "
+                "steps; give the arm's controller the paper's model (a number k)"
+            )
         self.controller = controller
         self.arm_jacobian = arm_jacobian
         self.joints = joints
@@ -61,6 +66,10 @@ class ArmController:
     @property
     def stretch_limits(self):
         return self.controller.stretch_limits
+
+    @property
+    def model(self):
+        return self.controller.model
 
     @property
     def k(self):

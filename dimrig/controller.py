@@ -4,7 +4,8 @@ import numpy as np
 
 from . import _checks
 from .avoidance import PUSHES, avoid_obstacle_unchecked
-from .jacobian import closest_grasped, geodesic_distances, jacobian_unchecked, rigidity_unchecked
+from .jacobian import geodesic_distances
+from .models import DiminishingRigidity
 from .solve import apply_pseudo_inverse, clamp_step_unchecked
 from .stretching import StretchLimits
 
@@ -13,7 +14,9 @@ class Controller:
     """Algorithm 3's body: the gripper twists that move the points along `desired`.
 
     D is the (P, P) matrix of natural-state geodesic distances, `grasped` one index array
-    per gripper. k is the rigidity rate (Eq. 4, per metre), lam the stretching tolerance
+    per gripper. k is the rigidity rate (Eq. 4, per metre) of the paper's Jacobian, or a
+    Jacobian model (`dimrig.models`: its `jacobian` is J~, and `dimrig.run` tells it every
+    move); the controller's model is `model`. lam is the stretching tolerance
     (Algorithm 1, metres), beta the avoidance rate (Eq. 12, per metre), alpha the largest
     step (Algorithm 3, line 16). `rotation`, `rotation_scale` and `lever` are passed to the
     Jacobian (Eqs. 5-8). `dofs` names the twist components the grippers can move (a planar
@@ -50,7 +53,6 @@ class Controller:
         push="speed",
     ):
         self.D = _checks.distance_matrix(D)
-        self._k = _checks.nonnegative(k, "k")
         self.stretch_limits = StretchLimits(self.D, lam)
         self.lam = self.stretch_limits.lam
         self.beta = _checks.nonnegative(beta, "beta")
@@ -66,7 +68,25 @@ class Controller:
         self.moving = self.dofs if self.rotation else self.dofs[self.dofs < 3]
         if len(self.moving) == 0:
             raise ValueError(f"dofs {self.dofs.tolist()} with rotation=False leave nothing to move")
-        self.grasped = grasped
+        self._grasped = _checks.grasp_sets(grasped, len(self.D))
+        if hasattr(k, "jacobian"):
+            if self.rotation_scale != 1.0 or self.lever != "grasp":
+                raise ValueError(
+                    "rotation_scale and lever shape the paper's Jacobian, built from a number "
+                    "k; a model given as k has its own (models.DiminishingRigidity takes them)"
+                )
+            self.rotation_scale = getattr(k, "rotation_scale", self.rotation_scale)
+            self.lever = getattr(k, "lever", self.lever)
+            self.model = k
+        else:
+            self.model = DiminishingRigidity(
+                self.D,
+                self._grasped,
+                k,
+                rotation=self.rotation,
+                rotation_scale=self.rotation_scale,
+                lever=self.lever,
+            )
 
     @classmethod
     def for_world(cls, world, user_grippers=0, **options):
@@ -80,34 +100,58 @@ class Controller:
 
     @property
     def grasped(self):
-        """One index array per gripper; setting it (a re-grasp) recomputes the rigidity."""
+        """One index array per gripper; setting it (a re-grasp) re-grasps the model too."""
         return self._grasped
 
     @grasped.setter
     def grasped(self, grasped):
-        self._grasped = _checks.grasp_sets(grasped, len(self.D))
-        # w and c(i, g) depend only on D, k and the grasp: computed once, used every step.
-        self.weights = rigidity_unchecked(self.D, self._grasped, self._k)
-        self.lever_points = (
-            closest_grasped(self.D, self._grasped) if self.lever == "grasp" else None
-        )
+        grasped = _checks.grasp_sets(grasped, len(self.D))
+        self.model.grasped = grasped  # first: a model that cannot re-grasp leaves both as they were
+        self._grasped = grasped
+
+    @property
+    def model(self):
+        """The Jacobian model: the paper's (`models.DiminishingRigidity`) when k is a number."""
+        return self._model
+
+    @model.setter
+    def model(self, model):
+        if not (hasattr(model, "jacobian") and hasattr(model, "observe")):
+            raise ValueError(
+                f"model must have jacobian(points, gripper_poses) and observe(...) "
+                f"(see dimrig.models), got {type(model).__name__}"
+            )
+        if getattr(model, "n_grippers", self.n_grippers) != self.n_grippers:
+            raise ValueError(
+                f"model must be for {self.n_grippers} grippers, got one for {model.n_grippers}"
+            )
+        if isinstance(model, DiminishingRigidity) and (
+            model.D.shape != self.D.shape
+            or not all(map(np.array_equal, model.grasped, self._grasped))
+        ):
+            raise ValueError("model must have the controller's D and grasp (its J is trusted)")
+        self._model = model
+        # The paper's model is ours, checked at construction: asked unchecked, every step.
+        self._trusted = isinstance(model, DiminishingRigidity)
 
     @property
     def k(self):
-        """The rigidity rate of Eq. 4; setting it (a tuner does) recomputes the rigidity."""
-        return self._k
+        """The rigidity rate of Eq. 4 (NaN for a model without one); setting it (a tuner
+        does) recomputes the rigidity."""
+        return float(getattr(self._model, "k", np.nan))
 
     @k.setter
     def k(self, k):
-        self._k = _checks.nonnegative(k, "k")
-        self.weights = rigidity_unchecked(self.D, self._grasped, self._k)
+        if not hasattr(self._model, "k"):
+            raise ValueError(f"k: the controller's model, {type(self._model).__name__}, has none")
+        self._model.k = k
 
     @property
     def n_grippers(self):
         return len(self._grasped)
 
     def jacobian(self, points, gripper_poses):
-        """J~(q) of Eqs. 5-8 for this controller's D, grasp, k and options: (3P, 6G)."""
+        """J~(q), the controller's model's Jacobian (Eqs. 5-8 for the paper's): (3P, 6G)."""
         points, gripper_poses = self.check_state(points, gripper_poses)
         return self.jacobian_unchecked(points, gripper_poses)
 
@@ -151,14 +195,10 @@ class Controller:
 
     def jacobian_unchecked(self, points, gripper_poses):
         """`jacobian` for points and poses already checked (the arm's controller, per step)."""
-        return jacobian_unchecked(
-            points,
-            gripper_poses,
-            self.weights,
-            self.lever_points,
-            self.rotation,
-            self.rotation_scale,
-        )
+        if self._trusted:
+            return self._model.jacobian_unchecked(points, gripper_poses)
+        shape = (3 * len(points), 6 * self.n_grippers)
+        return _checks.finite_array(self._model.jacobian(points, gripper_poses), "model's J", shape)
 
     def check_state(self, points, gripper_poses):
         """`points` and `gripper_poses` checked against this controller's D and grasp."""

@@ -138,8 +138,11 @@ def jacobian(
 _UNIT_SKEWS = np.stack([skew(unit) for unit in np.eye(3)])
 
 
-def jacobian_unchecked(points, gripper_poses, w, lever_points, rotation, rotation_scale):
-    """Eqs. 5-8 for checked arguments; `lever_points` is c(i, g) (P, G) or None for p_i."""
+def jacobian_unchecked(
+    points, gripper_poses, w, lever_points, rotation, rotation_scale, w_rotation=None
+):
+    """Eqs. 5-8 for checked arguments; `lever_points` is c(i, g) (P, G) or None for p_i;
+    `w_rotation` weighs the rotation columns (None: w, the paper's one rate)."""
     P, G = w.shape
     J = np.zeros((P, 3, G, 6))
     for a in range(3):
@@ -151,7 +154,8 @@ def jacobian_unchecked(points, gripper_poses, w, lever_points, rotation, rotatio
         # one (P, 3) @ (3, 9) product per gripper.
         per_component = -(_UNIT_SKEWS @ gripper_poses[:, None, :3, :3]).reshape(G, 3, 9)
         J_rot = (r @ per_component).reshape(G, P, 3, 3).transpose(1, 2, 0, 3)
-        J[:, :, :, 3:] = (rotation_scale * w)[:, None, :, None] * J_rot
+        w_rotation = w if w_rotation is None else w_rotation
+        J[:, :, :, 3:] = (rotation_scale * w_rotation)[:, None, :, None] * J_rot
     return J.reshape(3 * P, 6 * G)
 
 

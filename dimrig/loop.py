@@ -75,9 +75,13 @@ def run(
     controller learns its own new grasp from `world.grasped`. The run ends early once
     `user.done`. History then holds every gripper's pose, clearance and command.
 
-    A `tuner` (`dimrig.tuning`) chooses k as the run goes: each iteration it is told what the
-    last command did, from the sensed points and the sensed rho (what the controller could
-    know), and the controller takes its k. History.k records the k of every command.
+    The controller's Jacobian model (`controller.model`, `dimrig.models`) is told after every
+    move what it did, from the sensed points: a model that learns (`model.learns`) corrects
+    itself from it. A `tuner` (`dimrig.tuning`) chooses k, or a model, as the run goes: each
+    iteration it is told what the last command did, from the sensed points and the sensed
+    rho (what the controller could know), and hands the controller its choice (the tuner
+    then tells the models). History.k records the k of every command (NaN for a model
+    without one).
 
     `progress`, if given, is called as progress(done, iterations) after each iteration (the
     chapters' progress bars, `dimrig.notebook.progress_bar`).
@@ -95,6 +99,11 @@ def run(
             "tuner: a tuner fits k to what the controller's own grippers did, so it needs a "
             "Controller and no user (the user's motion would be put down to the robot)"
         )
+    if user is not None and getattr(controller.model, "learns", True):
+        raise ValueError(
+            "user: a model that learns from the motion would put the user's moves down to "
+            "the robot's grippers; use the paper's model (a number k) with a user"
+        )
     rng = np.random.default_rng(seed)
     U = 0 if user is None else user.n_grippers
     G = U + controller.n_grippers
@@ -104,7 +113,7 @@ def run(
             f"controller's {controller.n_grippers} make {G}"
         )
     rows = {f.name: [] for f in fields(History)}
-    last = None  # (points, poses, twists, rho) of the last command, for the tuner
+    last = None  # (points, poses, twists, sensed rho) of the last command, for the model or tuner
     for _ in range(iterations):
         if user is not None and user.done:
             break
@@ -116,16 +125,21 @@ def run(
         sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
         poses = np.array(world.gripper_poses(), dtype=float)
         targets = task.targets(sensed)
-        if tuner is not None:
-            sensed_error = task.error(sensed, targets)
-            if last is not None:
+        sensed_error = None if tuner is None else task.error(sensed, targets)
+        if last is not None:
+            if tuner is None:
+                controller.model.observe(*last[:3], sensed)
+            else:
                 tuner.observe(Step(*last[:3], sensed, last[3], sensed_error), controller)
-            controller.k = tuner.k
+        if tuner is not None:
+            if hasattr(tuner, "apply"):
+                tuner.apply(controller)
+            else:  # a tuner of k alone may have only .k and .observe
+                controller.k = tuner.k
         desired = task.desired(sensed, targets)
         closest = [world.closest(g) for g in range(G)]
         qdot = controller.step(sensed, poses[U:], desired, closest[U:])
-        if tuner is not None:
-            last = (sensed, poses[U:], qdot, sensed_error)
+        last = (sensed, poses[U:], qdot, sensed_error)
         if U:
             qdot = np.vstack([user.twists(world), qdot])
 

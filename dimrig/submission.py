@@ -29,6 +29,7 @@ REGISTRY = {
     10: [("10.1", "ucb1_index", "check_ucb1_normal_index", 2.0)],
     11: [("11.1", "finite_difference_column", "check_finite_difference_column", 1.0)],
     12: [("12.1", "chained_jacobian", "check_chained_jacobian", 1.0)],
+    13: [("13.1", "broyden_update", "check_broyden_update", 2.0)],
 }
 
 SOLUTIONS = "dimrig.exercises.solutions"

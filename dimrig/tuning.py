@@ -2,22 +2,25 @@
 
 The diminishing-rigidity Jacobian has one free number, the rate k of Eq. 4, which the paper
 tuned by hand per task. A tuner picks k as the task runs. It has `k`, the value to use for
-the next command, and `observe(step)`, told after each command what happened (a `Step`).
+the next command, `observe(step, controller)`, told after each command what happened (a
+`Step`), and `apply(controller)`, which hands the controller its choice.
 
 - `FittedK` fits k to what the object just did: the motion of the points against the motion
   J(k) predicted for the last command, least squares on k, smoothed over iterations.
 - `UCB1Normal` and `KalmanBandit` choose among a fixed set of k values as arms of a
   multi-armed bandit, rewarded by the drop in rho: UCB1-Normal (Auer, Cesa-Bianchi and
   Fischer, 2002) and a Kalman-filter bandit (KF-MANB, Granmo and Berg, 2010), the kind of
-  bandit McConachie and Berenson later used to choose among deformable models.
+  bandit McConachie and Berenson later used to choose among deformable models. Their arms
+  may also be Jacobian models (`dimrig.models`), as in McConachie and Berenson's WAFR 2016
+  paper: then every model learns from every move, and the arm played drives the controller.
 
-`dimrig.run(..., tuner=...)` feeds a tuner and sets the controller's k from it.
+`dimrig.run(..., tuner=...)` feeds a tuner and lets it hand the controller its k or model.
 """
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from . import _checks
+from . import _checks, models
 from .jacobian import closest_grasped, grasp_distances, jacobian_unchecked, rigidity_unchecked
 from .loop import Step as Step  # what a tuner is told after each command; importable from here
 
@@ -74,7 +77,9 @@ def fit_k(controller, step, bounds=(0.0, 100.0)):
 class FittedK:
     """k fitted to the observed motion after each command (`fit_k`), smoothed: the new k is
     (1 - `rate`) k + `rate` k_fit. Commands that barely move the grippers (under `least`
-    metres, or radians) teach nothing and are skipped.
+    metres, or radians) teach little alone: they are added up, one move from the first one's
+    start to the last one's end, until together they reach `least`. (Skipping them froze
+    the tuner: a k that makes the commands small never changed again.)
 
     The controller the tuner fits for is given at `observe` (`run` passes its own).
     """
@@ -90,38 +95,82 @@ class FittedK:
         self.bounds = (low, high)
         self.least = _checks.nonnegative(least, "least")
         self.fits = []  # each fitted k, before smoothing
+        self.pending = None  # the small moves added up so far, as one Step
+
+    def apply(self, controller):
+        controller.k = self.k
 
     def observe(self, step, controller):
+        if self.pending is not None:
+            step = Step(
+                self.pending.points_before,
+                self.pending.gripper_poses,
+                self.pending.twists + step.twists,
+                step.points_after,
+                self.pending.error_before,
+                step.error_after,
+            )
         if np.abs(step.twists).max() < self.least:
+            self.pending = step
             return
+        self.pending = None
         fitted = fit_k(controller, step, self.bounds)
         self.fits.append(fitted)
         self.k = (1.0 - self.rate) * self.k + self.rate * fitted
 
 
 class _Bandit:
-    """What both bandits share: the arms (k values), the arm played, the rewards seen."""
+    """What both bandits share: the arms (k values, or Jacobian models), the arm played, the
+    rewards seen."""
 
     def __init__(self, arms=ARMS):
-        arms = np.asarray(arms, dtype=float)
-        if arms.ndim != 1 or len(arms) < 2 or not np.all(np.isfinite(arms)) or arms.min() < 0:
-            raise ValueError(f"arms must be two or more finite k values >= 0, got {arms!r}")
-        self.arms = arms
+        arms = list(arms)
+        self.models = len(arms) > 0 and all(hasattr(arm, "jacobian") for arm in arms)
+        if self.models:
+            if len(arms) < 2:
+                raise ValueError(f"arms must be two or more models, got {len(arms)}")
+            self.arms = arms
+        else:
+            arms = np.asarray(arms, dtype=float) if all(map(_is_number, arms)) else None
+            if arms is None or len(arms) < 2 or not np.all(np.isfinite(arms)) or arms.min() < 0:
+                raise ValueError(
+                    "arms must be two or more finite k values >= 0, or two or more models"
+                )
+            self.arms = arms
         self.plays = np.zeros(len(arms), dtype=int)
         self.played = []  # the arm of each command
         self.arm = self._choose()
 
     @property
     def k(self):
-        return float(self.arms[self.arm])
+        """The k of the arm to play (NaN for a model without one)."""
+        arm = self.arms[self.arm]
+        return float(getattr(arm, "k", np.nan)) if self.models else float(arm)
+
+    def apply(self, controller):
+        """The controller takes the arm to play: its k, or the model itself."""
+        if self.models:
+            controller.model = self.arms[self.arm]
+        else:
+            controller.k = self.k
 
     def observe(self, step, controller=None):
-        """Reward the arm just played with the drop in rho, then choose the next one."""
+        """Reward the arm just played with the drop in rho, then choose the next one. Arms
+        that are models all learn from the move, played or not."""
         reward = step.error_before - step.error_after
         self.plays[self.arm] += 1
         self.played.append(self.arm)
         self._learn(self.arm, reward)
+        if self.models:
+            for model in self.arms:
+                model.observe(
+                    step.points_before, step.gripper_poses, step.twists, step.points_after
+                )
         self.arm = self._choose()
+
+
+def _is_number(value):
+    return isinstance(value, (int, float, np.number)) and not isinstance(value, bool)
 
 
 class UCB1Normal(_Bandit):
@@ -213,3 +262,21 @@ def tuner(k, seed=0):
 # beat the paper's k on the cloth (21.4 m against 22.1); the fit was best on the cloth
 # (20.2 m) but let rho climb back on the rope (98.7 m).
 AUTO = "kalman"
+
+
+def with_models(controller, model, tuning=None, seed=0):
+    """The tuner for `run`, from an experiment's `model` argument and the tuner of its `k`
+    (`tuner(k)`): `model=None` keeps `tuning` and the controller's own model, the paper's;
+    a model's spec (`models.from_spec`) becomes the controller's model, started from the
+    paper's at the controller's k; a list of specs is a `KalmanBandit` over those models
+    (seeded by `seed`), returned as the tuner."""
+    if model is None:
+        return tuning
+    if tuning is not None:
+        raise ValueError("k must be a number when a model is given (the rate the model starts at)")
+    if isinstance(model, (list, tuple)):
+        bandit = KalmanBandit([models.from_spec(m, controller.model) for m in model], seed=seed)
+        bandit.apply(controller)
+        return bandit
+    controller.model = models.from_spec(model, controller.model)
+    return None

@@ -129,8 +129,8 @@ def test_a_regrasp_recomputes_the_rigidity():
     D = dimrig.geodesic_distances(chain(5))
     controller = dimrig.Controller(D, [[0]], k=3.0, lam=0.01, beta=1.0, alpha=0.1)
     controller.grasped = [[4]]
-    np.testing.assert_allclose(controller.weights, dimrig.rigidity(D, [[4]], 3.0))
-    assert controller.weights[4, 0] == 1.0
+    np.testing.assert_allclose(controller.model.weights, dimrig.rigidity(D, [[4]], 3.0))
+    assert controller.model.weights[4, 0] == 1.0
 
 
 def test_a_controller_for_a_world_takes_its_shape_grasp_and_dofs():

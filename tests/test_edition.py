@@ -36,7 +36,7 @@ def test_the_teachers_edition_answers_every_checked_exercise(tmp_path):
         check=True,
         timeout=120,
     )
-    assert "12 chapters" in result.stdout
+    assert f"{len(REGISTRY)} chapters" in result.stdout
     for path in sorted(edition.BOOK.glob("[0-9][0-9]-*.ipynb")):
         student = json.loads(path.read_text())
         teacher = json.loads((tmp_path / path.name).read_text())

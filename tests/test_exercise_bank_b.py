@@ -183,6 +183,20 @@ CHAIN_WRONG = [
     (lambda Jo, Ja: (Jo @ Ja)[:, :3], "has shape"),
 ]
 
+BROYDEN_WRONG = [
+    (lambda J, dq, dP, a: J - a * np.outer(dP - J @ dq, dq) / (dq @ dq), "sign is flipped"),
+    (lambda J, dq, dP, a: J + a * np.outer(dP - J @ dq, dq), "divide by dq^T dq"),
+    (lambda J, dq, dP, a: J + a * np.outer(dP - J @ dq, dq) / np.linalg.norm(dq), "not the length"),
+    (lambda J, dq, dP, a: J + np.outer(dP - J @ dq, dq) / (dq @ dq), "learning rate is missing"),
+    (lambda J, dq, dP, a: J + a * np.outer(dP, dq) / (dq @ dq), "not dP alone"),
+    (lambda J, dq, dP, a: a * np.outer(dP - J @ dq, dq) / (dq @ dq), "correction alone"),
+    (
+        lambda J, dq, dP, a: J + a * np.outer(dP - J @ dq, dq) / (dq @ dq) + 1e-3,
+        "should have moved",
+    ),
+    (lambda J, dq, dP, a: (J + a * np.outer(dP - J @ dq, dq) / (dq @ dq)).T, "has shape"),
+]
+
 
 BANK = [
     (exercises.check_cylinder_targets, S.cylinder_targets, CYLINDER_WRONG),
@@ -192,6 +206,7 @@ BANK = [
     (exercises.check_ucb1_normal_index, S.ucb1_normal_index, UCB1_WRONG),
     (exercises.check_finite_difference_column, S.finite_difference_column, COLUMN_WRONG),
     (exercises.check_chained_jacobian, S.chained_jacobian, CHAIN_WRONG),
+    (exercises.check_broyden_update, S.broyden_update, BROYDEN_WRONG),
 ]
 IDS = [check.__name__ for check, _, _ in BANK]
 

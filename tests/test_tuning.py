@@ -67,6 +67,22 @@ def test_a_still_command_teaches_nothing():
     assert tuning.k == 5.0 and tuning.fits == []
 
 
+def test_small_moves_add_up_instead_of_freezing_the_fit():
+    """Commands under `least` alone are fitted together once they reach it: a k that makes
+    the commands small (k = 40 here) no longer stays for ever."""
+    rest = chain(30, 1.0)
+    controller = _controller(rest, [[0]], k=40.0, rotation=False)
+    tuning = FittedK(k=40.0, rate=1.0, least=1e-3)
+    twists = np.array([[4e-4, -3e-4, 1e-4, 0, 0, 0]])
+    points = rest
+    for _ in range(3):
+        step = _step(controller, points, np.eye(4)[None], twists, 8.0)
+        tuning.observe(step, controller)
+        points = step.points_after
+    assert len(tuning.fits) == 1 and tuning.k == pytest.approx(8.0, rel=1e-3)
+    assert tuning.pending is None
+
+
 def _pull(bandit, means, rounds, seed=0):
     """Play a bandit whose arm j pays N(means[j], 0.3): the reward is the drop in rho."""
     rng = np.random.default_rng(seed)

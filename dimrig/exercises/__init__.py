@@ -11,6 +11,7 @@ the library's answer, and returns a Feedback that reads as advice, not as a trac
 - rope          chapter 6: the cylinder's targets (Section V.A)
 - cloth         chapters 7-9: the table's targets, the reflection, the strain (Section V.B-D)
 - beyond        chapters 10-12: UCB1-Normal, a finite-difference column, the chained Jacobian
+- models        chapter 13: Broyden's update of the adaptive Jacobian
 
 The teacher's answers are in `dimrig.exercises.solutions`. Importing this package needs
 numpy and scipy only: no simulator, no viewer.
@@ -19,6 +20,7 @@ numpy and scipy only: no simulator, no viewer.
 from .beyond import check_chained_jacobian, check_finite_difference_column, check_ucb1_normal_index
 from .cloth import check_reflection, check_strain, check_table_targets
 from .feedback import Feedback
+from .models import check_broyden_update
 from .obstacles import check_coverage_desired, check_null_space_projector
 from .rigidity import check_rigidity, check_rotation_block
 from .rope import check_cylinder_targets
@@ -26,6 +28,7 @@ from .stretching import check_stretching_correction
 
 __all__ = [
     "Feedback",
+    "check_broyden_update",
     "check_chained_jacobian",
     "check_coverage_desired",
     "check_cylinder_targets",

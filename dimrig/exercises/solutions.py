@@ -84,3 +84,7 @@ def finite_difference_column(after_nudge, after_still, h):
 
 def chained_jacobian(J_object, J_arm):
     return J_object @ J_arm
+
+
+def broyden_update(J, dq, dP, learning_rate):
+    return J + learning_rate * np.outer(dP - J @ dq, dq) / (dq @ dq)

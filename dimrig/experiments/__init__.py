@@ -14,6 +14,7 @@ from .cloth import (
     table_clearance,
 )
 from .finite_difference import finite_difference_jacobian, finite_difference_study
+from .models import prediction_study
 from .planar import planar_winding, rigidity_profile
 from .rope import arm_winding, cylinder_clearance, rope_winding
 
@@ -28,6 +29,7 @@ __all__ = [
     "finite_difference_study",
     "folding_plan",
     "planar_winding",
+    "prediction_study",
     "rigidity_profile",
     "rope_winding",
     "stretching_compensation",

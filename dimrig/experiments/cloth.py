@@ -6,7 +6,7 @@ import numpy as np
 from .. import Controller, _checks, run
 from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
-from ..tuning import tuner
+from ..tuning import tuner, with_models
 from ..users import ScriptedUser
 from ..worlds import BulletCloth
 
@@ -59,6 +59,7 @@ def cloth_spreading(
     rotation_scale=50.0,
     pinch=2,
     jitter=0.0,
+    model=None,
     progress=None,
     **cloth,
 ):
@@ -85,8 +86,10 @@ def cloth_spreading(
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
     with 1 cm). 400 iterations by default. `jitter` (metres) moves
     where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
-    (`dimrig.tuning`). `cloth` goes to `BulletCloth` (its mass, stiffness, and the world's
-    dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the paper's 45 x 45 cloth.
+    (`dimrig.tuning`), and `model` a Jacobian model's spec or a list of them (a bandit over
+    models; `tuning.with_models`). `cloth` goes to `BulletCloth` (its mass, stiffness, and
+    the world's dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the paper's 45 x 45
+    cloth.
     Returns the History, whose `coverage` is the fraction of the table's targets covered.
     """
     task = Coverage(table_targets(), covered=covered)
@@ -114,6 +117,7 @@ def cloth_spreading(
             rotation=rotation,
             rotation_scale=rotation_scale,
         )
+        tuning = with_models(controller, model, tuning, seed)
         return run(
             world,
             task,

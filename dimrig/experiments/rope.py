@@ -14,7 +14,7 @@ from ..scenes import (
     cylinder_targets,
 )
 from ..tasks import Coverage
-from ..tuning import tuner
+from ..tuning import tuner, with_models
 from ..worlds import BulletRope
 from ..worlds.arm import ArmRope
 
@@ -32,6 +32,7 @@ def rope_winding(
     alpha=0.003,
     covered=0.01,
     jitter=0.0,
+    model=None,
     progress=None,
 ):
     """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside its middle.
@@ -46,7 +47,9 @@ def rope_winding(
     instead of stepping through it.
     800 iterations by default. `jitter` (metres) moves where the rope
     is laid, drawn from `seed`, as the noise is. `k` may also be a tuner or its name ("fit",
-    "ucb1", "kalman", "auto"; `dimrig.tuning`). Returns the run's History.
+    "ucb1", "kalman", "auto"; `dimrig.tuning`). `model` is a Jacobian model's spec, or a
+    list of them for a bandit over models (`tuning.with_models`; None: the paper's, rate k).
+    Returns the run's History.
     """
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
@@ -55,6 +58,7 @@ def rope_winding(
         controller = Controller.for_world(
             world, k=tuning.k if tuning else k, lam=lam, beta=beta, alpha=alpha, rotation=False
         )
+        tuning = with_models(controller, model, tuning, seed)
         return run(
             world,
             task,

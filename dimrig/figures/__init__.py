@@ -2,10 +2,10 @@
 
 Each figure of the paper is listed here with its caption, the runs it needs and how it is
 drawn from them; each group's runs and drawing are in its module (planar: Fig. 1, rope:
-Figs. 2-4, cloth: Figs. 5 and 7, users: Figs. 6 and 8, beyond: ext1 and ext2), the command
-line in `cli`. Runs are `dimrig.figures.sweeps.Run`s: cached by a hash of everything that
-determines them, computed on a process pool (or Dask) with a progress bar, so that an
-interrupted `make figures` resumes where it stopped and a second one only redraws.
+Figs. 2-4, cloth: Figs. 5 and 7, users: Figs. 6 and 8, beyond: ext1 and ext2, jacobians:
+ext3), the command line in `cli`. Runs are `dimrig.figures.sweeps.Run`s: cached by a hash of
+everything that determines them, computed on a process pool (or Dask) with a progress bar,
+so that an interrupted `make figures` resumes where it stopped and a second one only redraws.
 Curves are over several seeds (`runs.SEEDS`): the sensor noise differs by seed, and so does
 where the object is first laid (`runs.JITTER`, a few millimetres), so that noise-free runs
 vary too. Every number the index states is computed from the runs it describes (medians over
@@ -25,6 +25,7 @@ from .cloth import (
     fig7_paper_runs,
     fig7_runs,
 )
+from .jacobians import draw_ext3, model_runs
 from .planar import draw_fig1, fig1_runs
 from .rope import (
     draw_fig2,
@@ -140,6 +141,13 @@ FIGURES = [
         "experiments.finite_difference_study (chapter 11)",
         fd_runs,
         draw_ext2,
+    ),
+    Figure(
+        "ext3",
+        "(not in the paper) The Jacobian models its authors compared next, and a bandit over them",
+        "dimrig.models with experiments.rope_winding and cloth_spreading (chapter 13)",
+        model_runs,
+        draw_ext3,
     ),
 ]
 

@@ -72,7 +72,10 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
     # How far each gripper turned: the sum of its steps' rotation angles (|w| of each twist).
     turned = np.degrees(np.linalg.norm(history.commands[:, :, 3:], axis=2).sum(axis=0))
     far = [_uncovered_far(h, covered) for h in results]
-    strain = [h.stretch[1:].max() for h in results]  # row 0 is the settled cloth, before control
+    during = [h.stretch[1:] for h in results]  # row 0 is the settled cloth, before control
+    strain = [x.max() for x in during]
+    typical = [np.median(x) for x in during]
+    torn = [np.sum(x > 1.0) for x in during]
     grippers_far = all(np.all(h.gripper_poses[-1, :, 1, 3] > TABLE_HALF / 2) for h in results)
     shows = (
         f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, a target covered within "
@@ -85,7 +88,9 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
         f"gripper pinches 2 x 2 nodes and turns through "
         + " and ".join(f"{angle:.0f}" for angle in turned)
         + f" degrees in all (the sum of its steps' rotation angles, seed {seeds[quick][0]}); "
-        f"the largest strain of any pair during control {median_range(strain, 0, 100)} %"
+        f"the largest strain of any pair during control, its median over the iterations "
+        f"{median_range(typical, 0, 100)} %, above 100 % in {median_range(torn, 0)} iterations "
+        f"(its peak {median_range(strain, 0, 100)} %)"
     )
     differs = (
         f"the paper's cloth covered the table at low noise; ours, {n} x {n} nodes at the "

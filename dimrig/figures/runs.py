@@ -30,10 +30,11 @@ def _k(k):
     return k if isinstance(k, str) else float(k)  # a tuner's name, or a fixed k
 
 
-def rope_run(quick, k=10.0, noise=0.0, seed=0):
-    """A Run of experiments.rope_winding, the object laid within `JITTER` by the seed."""
+def rope_run(quick, k=10.0, noise=0.0, seed=0, **options):
+    """A Run of experiments.rope_winding, the object laid within `JITTER` by the seed;
+    `options` are the experiment's other arguments (its `model`, for ext3)."""
     return experiment_run(
-        "rope_winding", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER
+        "rope_winding", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER, **options
     )
 
 
