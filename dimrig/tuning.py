@@ -21,8 +21,10 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from . import _checks, models
+from .controller import Controller
 from .jacobian import closest_grasped, grasp_distances, jacobian_unchecked, rigidity_unchecked
 from .loop import Step as Step  # what a tuner is told after each command; importable from here
+from .loop import run
 
 ARMS = (2.0, 4.0, 8.0, 16.0, 32.0, 64.0)  # per metre: the bandits' k values by default
 
@@ -257,10 +259,9 @@ def tuner(k, seed=0):
     return None
 
 
-# The better default, measured in chapter 10 (figures/ext1-k-tuning.csv, 3 seeds): the
-# Kalman bandit ended within 1.3 % of the best fixed k on the rope (60.3 m against 59.5) and
-# beat the paper's k on the cloth (21.4 m against 22.1); the fit was best on the cloth
-# (20.2 m) but let rho climb back on the rope (98.7 m).
+# The better default, measured in chapter 10 (figures/ext1-k-tuning.csv, which the chapter
+# prints): of the three tuners, the Kalman bandit's largest shortfall against the best fixed
+# k over both tasks is the smallest; the fit lets rho climb back on the rope.
 AUTO = "kalman"
 
 
@@ -280,3 +281,24 @@ def with_models(controller, model, tuning=None, seed=0):
         return bandit
     controller.model = models.from_spec(model, controller.model)
     return None
+
+
+def run_experiment(
+    world, task, iterations, *, k, model=None, noise=0.0, seed=0, progress=None, **options
+):
+    """The experiments' main loop: a Controller for `world` (`options` are its keywords: lam,
+    beta, alpha, rotation, ...), driven as the experiment's `k` and `model` ask (`tuner`,
+    `with_models`), run for `iterations` with sensor `noise`. Returns the History."""
+    tuning = tuner(k, seed)
+    controller = Controller.for_world(world, k=tuning.k if tuning else k, **options)
+    tuning = with_models(controller, model, tuning, seed)
+    return run(
+        world,
+        task,
+        controller,
+        iterations,
+        noise=noise,
+        seed=seed,
+        tuner=tuning,
+        progress=progress,
+    )

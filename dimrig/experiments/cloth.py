@@ -6,7 +6,7 @@ import numpy as np
 from .. import Controller, _checks, run
 from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
-from ..tuning import tuner, with_models
+from ..tuning import run_experiment
 from ..users import ScriptedUser
 from ..worlds import BulletCloth
 
@@ -107,26 +107,20 @@ def cloth_spreading(
         **cloth,
     ) as world:
         _settle(world, 50)
-        tuning = tuner(k, seed)
-        controller = Controller.for_world(
+        return run_experiment(
             world,
-            k=tuning.k if tuning else k,
+            task,
+            iterations,
+            k=k,
+            model=model,
+            noise=noise,
+            seed=seed,
+            progress=progress,
             lam=lam,
             beta=beta,
             alpha=alpha,
             rotation=rotation,
             rotation_scale=rotation_scale,
-        )
-        tuning = with_models(controller, model, tuning, seed)
-        return run(
-            world,
-            task,
-            controller,
-            iterations,
-            noise=noise,
-            seed=seed,
-            tuner=tuning,
-            progress=progress,
         )
 
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .. import Controller, run
+from .. import run
 from ..arm import ArmController
 from ..scenes import (
     ARM_BASE,
@@ -14,7 +14,7 @@ from ..scenes import (
     cylinder_targets,
 )
 from ..tasks import Coverage
-from ..tuning import tuner, with_models
+from ..tuning import run_experiment
 from ..worlds import BulletRope
 from ..worlds.arm import ArmRope
 
@@ -54,20 +54,19 @@ def rope_winding(
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
     with BulletRope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
-        tuning = tuner(k, seed)
-        controller = Controller.for_world(
-            world, k=tuning.k if tuning else k, lam=lam, beta=beta, alpha=alpha, rotation=False
-        )
-        tuning = with_models(controller, model, tuning, seed)
-        return run(
+        return run_experiment(
             world,
             task,
-            controller,
             iterations,
+            k=k,
+            model=model,
             noise=noise,
             seed=seed,
-            tuner=tuning,
             progress=progress,
+            lam=lam,
+            beta=beta,
+            alpha=alpha,
+            rotation=False,
         )
 
 
