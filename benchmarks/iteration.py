@@ -20,7 +20,15 @@ from collections import defaultdict
 import numpy as np
 
 from dimrig import Controller, run
-from dimrig.experiments.cloth import CLOTH_SIZE, COVERED, LAM, PAPER_SCALE, _settle, corner_patch
+from dimrig.experiments.cloth import (
+    CLOTH_SIZE,
+    COVERED,
+    LAM,
+    PAPER_SCALE,
+    _settle,
+    corner_patch,
+    settle_commands,
+)
 from dimrig.scenes import CYLINDER, ROPE_START, TABLE, TABLE_TOP, cylinder_targets, table_targets
 from dimrig.tasks import Coverage
 from dimrig.worlds import BulletCloth, BulletRope
@@ -47,6 +55,12 @@ class Timed:
         return timed
 
 
+# --paper-scale's settings before the study of benchmarks/cloth_settings.py: springs 120, time
+# step 1/720 s, 12 + 18 sub-steps a command, face contact
+PAPER_SCALE_BEFORE = dict(
+    n=45, covered=0.01, stiffness=120.0, dt=1 / 720, steps_per_command=12, settle_steps=18
+)
+
 WORLD = {
     "move_grippers": "simulator",
     "sense_points": "sensing",
@@ -67,7 +81,7 @@ def cloth(n, covered=COVERED, **options):
         height=TABLE_TOP + 0.03,
         **options,
     )
-    _settle(world, 50)
+    _settle(world, settle_commands(world))
     controller = Controller.for_world(
         world, k=14.0, lam=LAM, beta=400.0, alpha=0.002, rotation_scale=50.0
     )
@@ -109,7 +123,7 @@ def measure(make, iterations):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--iterations", type=int, default=20)
-    parser.add_argument("--sizes", type=int, nargs="+", default=[15, 30])
+    parser.add_argument("--sizes", type=int, nargs="*", default=[15, 30])
     args = parser.parse_args()
     print(
         "| case | P | iteration | simulator | sensing | controller | bookkeeping "
@@ -119,6 +133,9 @@ def main():
     cases = [("rope winding", rope)] + [
         (f"cloth {n} x {n}", lambda n=n: cloth(n)) for n in args.sizes
     ]
+    # the paper's scale as it was before the settings study (benchmarks/cloth_settings.py),
+    # beside today's PAPER_SCALE, in the same run
+    cases.append(("cloth 45 x 45, before", lambda: cloth(**PAPER_SCALE_BEFORE)))
     cases.append(("cloth 45 x 45, PAPER_SCALE", lambda: cloth(**PAPER_SCALE)))
     for name, make in cases:
         P, total, parts = measure(make, args.iterations)

@@ -11,7 +11,7 @@ The algorithm of Section IV, one function per idea:
 - avoid_obstacle                Algorithm 2 with Eqs. 11-13
 - clamp_step, apply_twist       Algorithm 3, lines 16-19
 - Controller                    the body of Algorithm 3
-- run, History                  Algorithm 3 against a world (dimrig.worlds)
+- run, History, Converged       Algorithm 3 against a world (dimrig.worlds), to convergence
 - tasks.Coverage, tasks.Symmetry the tasks of Section V
 - tuning                        choosing k online, the paper's future work (Section VI)
 
@@ -23,12 +23,13 @@ from .avoidance import avoid_obstacle
 from .controller import Controller
 from .jacobian import geodesic_distances, jacobian, point_jacobian, rigidity
 from .kinematics import apply_twist, pose_from
-from .loop import History, run
+from .loop import Converged, History, run
 from .solve import clamp_step, pseudo_inverse
 from .stretching import strain, stretching_correction
 
 __all__ = [
     "Controller",
+    "Converged",
     "History",
     "apply_twist",
     "avoid_obstacle",

@@ -24,7 +24,10 @@ class Controller:
     components of the command are zero. `push` is how long Algorithm 2's repulsion is:
     "speed" (the default, scale-free) or "unit" (as printed; see `avoid_obstacle`).
     `correction=False` leaves Algorithm 1 out (Eq. 9
-    instead of Eq. 10), for the comparison of Section V.D.
+    instead of Eq. 10), for the comparison of Section V.D. `radian_length` is the length, in
+    metres, that a radian of rotation counts as in the step clamp (`clamp_step`): 1 takes
+    the norm over metres and radians as printed; the paper's clamp, in its Bullet units of
+    5 cm, counted a radian as 0.05 m (`scenes.BULLET_UNIT`).
 
     >>> from dimrig import geodesic_distances
     >>> rest = np.c_[np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]
@@ -51,6 +54,7 @@ class Controller:
         dofs=None,
         correction=True,
         push="speed",
+        radian_length=1.0,
     ):
         self.D = _checks.distance_matrix(D)
         self.stretch_limits = StretchLimits(self.D, lam)
@@ -63,11 +67,15 @@ class Controller:
         self.dofs = _checks.dofs(dofs)
         self.correction = _checks.flag(correction, "correction")
         self.push = _checks.choice(push, "push", PUSHES)
+        self.radian_length = _checks.positive(radian_length, "radian_length")
         # Without rotation the rotation columns of J are zero: leave them out of the solve
         # (and of the avoidance) instead of asking the damped fallback to find that out.
         self.moving = self.dofs if self.rotation else self.dofs[self.dofs < 3]
         if len(self.moving) == 0:
             raise ValueError(f"dofs {self.dofs.tolist()} with rotation=False leave nothing to move")
+        self._clamp_weights = (
+            None if self.radian_length == 1.0 else np.where(self.moving < 3, 1.0, radian_length)
+        )
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
         if hasattr(k, "jacobian"):
             if self.rotation_scale != 1.0 or self.lever != "grasp":
@@ -190,7 +198,7 @@ class Controller:
                 )
 
         twists = np.zeros((self.n_grippers, 6))
-        twists[:, self.moving] = clamp_step_unchecked(qdot, self.alpha)
+        twists[:, self.moving] = clamp_step_unchecked(qdot, self.alpha, self._clamp_weights)
         return twists
 
     def jacobian_unchecked(self, points, gripper_poses):

@@ -6,6 +6,45 @@ import numpy as np
 
 from . import _checks
 
+# A pair of points twice its natural distance apart (strain 100 %) is a cloth or rope that the
+# simulator has torn, not one that the controller stretched: no real object stretches so far.
+TORN = 1.0
+
+
+@dataclass(frozen=True)
+class Converged:
+    """The stop rule of a run to convergence: coverage has stopped improving when the best
+    coverage of the last `window` iterations is less than `gain` (a fraction of the targets)
+    above the best before them. One rule for the whole book: `run(..., stop=Converged())` ends
+    a run there, and `at` tells where a finished run would have stopped.
+
+    >>> Converged(window=2, gain=0.01).at([0.1, 0.5, 0.8, 0.805, 0.809, 0.9])  # 0.809 - 0.8
+    5
+    """
+
+    window: int = 100
+    gain: float = 0.01
+
+    def __post_init__(self):
+        _checks.count(self.window, "window")
+        _checks.nonnegative(self.gain, "gain")
+
+    def done(self, coverage):
+        """Whether a run whose coverage so far is `coverage` (one value an iteration) stops."""
+        if len(coverage) <= self.window:
+            return False
+        recent = max(coverage[-self.window :])
+        return bool(recent - max(coverage[: -self.window]) < self.gain)
+
+    def at(self, coverage):
+        """The number of iterations after which the rule stops a run with this coverage
+        curve, or None if it never does."""
+        coverage = _checks.finite_array(coverage, "coverage")
+        for t in range(self.window + 1, len(coverage) + 1):
+            if self.done(coverage[:t]):
+                return t
+        return None
+
 
 @dataclass
 class Step:
@@ -44,6 +83,13 @@ class History:
     def __len__(self):
         return len(self.errors)
 
+    @property
+    def torn(self):
+        """The iterations at which the simulated object was torn: some pair of its points more
+        than twice its natural distance apart (strain above `TORN`). A figure drawn from a run
+        with any says so."""
+        return np.flatnonzero(self.stretch > TORN)
+
     @classmethod
     def concatenate(cls, histories):
         """One History of several runs, one after another."""
@@ -56,7 +102,16 @@ class History:
 
 
 def run(
-    world, task, controller, iterations, noise=0.0, seed=0, user=None, tuner=None, progress=None
+    world,
+    task,
+    controller,
+    iterations,
+    noise=0.0,
+    seed=0,
+    user=None,
+    tuner=None,
+    progress=None,
+    stop=None,
 ):
     """MainLoop, Algorithm 3: `iterations` passes of sense, plan and move.
 
@@ -83,8 +138,14 @@ def run(
     then tells the models). History.k records the k of every command (NaN for a model
     without one).
 
+    `stop`, a rule such as `Converged()`, ends the run before `iterations` (then a cap) once
+    `stop.done(coverage so far)` says so: a run to convergence, for a task with coverage. It
+    is the experimenter's rule, read on the true coverage that the History records; the
+    controller knows nothing of it.
+
     `progress`, if given, is called as progress(done, iterations) after each iteration (the
-    chapters' progress bars, `dimrig.notebook.progress_bar`).
+    chapters' progress bars, `dimrig.notebook.progress_bar`), and as progress(done, done) if
+    the run ends before its bound, so that a bar ends complete.
     """
     iterations = _checks.count(iterations, "iterations")
     noise = _checks.nonnegative(noise, "noise")
@@ -104,6 +165,8 @@ def run(
             "user: a model that learns from the motion would put the user's moves down to "
             "the robot's grippers; use the paper's model (a number k) with a user"
         )
+    if stop is not None and not hasattr(task, "coverage"):
+        raise ValueError("stop: a stop rule reads the task's coverage; this task has none")
     rng = np.random.default_rng(seed)
     U = 0 if user is None else user.n_grippers
     G = U + controller.n_grippers
@@ -116,6 +179,8 @@ def run(
     last = None  # (points, poses, twists, sensed rho) of the last command, for the model or tuner
     for _ in range(iterations):
         if user is not None and user.done:
+            break
+        if stop is not None and stop.done(rows["coverage"]):
             break
         if U and not all(map(np.array_equal, world.grasped[U:], controller.grasped)):
             controller.grasped = world.grasped[U:]  # the user re-grasped for both sides
@@ -159,4 +224,7 @@ def run(
         world.move_grippers(qdot)
         if progress is not None:
             progress(len(rows["errors"]), iterations)
+    done = len(rows["errors"])
+    if progress is not None and done < iterations:
+        progress(done, done)  # ended before its bound (the user or the stop rule): complete
     return History(**{name: np.asarray(values, dtype=float) for name, values in rows.items()})

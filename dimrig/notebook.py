@@ -42,6 +42,8 @@ def progress_bar(label):
         nonlocal bar
         if bar is None:
             bar = tqdm(total=total, desc=label, unit="iteration", leave=False)
+        if total != bar.total:  # a run that ended early: its bound was only a bound
+            bar.total = total
         bar.update(done - bar.n)
         if done >= total:
             bar.close()

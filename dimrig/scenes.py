@@ -8,6 +8,8 @@ the scenes without a simulator; the worlds (`dimrig.worlds`) build them.
 
 import numpy as np
 
+BULLET_UNIT = 0.05  # metres: the paper's lengths and parameters were in Bullet units of 5 cm
+
 # -- the rope experiment (Section V.A) --------------------------------------------------------
 
 CYLINDER_CENTER = (0.0, 0.25)  # 5 units beside the rope, which lies along x (book/notes.md)

@@ -66,20 +66,35 @@ def apply_pseudo_inverse(A, B, rank_tolerance=RANK_TOLERANCE, damping=DAMPING):
     return A.T @ solution if wide else solution
 
 
-def clamp_step(qdot, alpha):
+def clamp_step(qdot, alpha, weights=None):
     """Algorithm 3, lines 16-18: if |qdot| > alpha then qdot <- alpha qdot / |qdot|.
 
     The norm is taken over the whole command, all grippers and all six components at once,
-    as printed; the direction is kept, only the length is capped.
+    as printed; the direction is kept, only the length is capped. `weights` (broadcast
+    against qdot) scale each component in the norm alone: the paper's lengths were Bullet
+    units of 5 cm, so in metres its clamp counted a radian as 0.05 m (`Controller`'s
+    `radian_length`).
 
     >>> clamp_step([3.0, 4.0], 1.0)
     array([0.6, 0.8])
+    >>> clamp_step([3.0, 4.0], 1.0, weights=[1.0, 0.0])   # only the first counted: 3 -> 1
+    array([1.        , 1.33333333])
     """
     qdot = _checks.finite_array(qdot, "qdot")
     alpha = _checks.positive(alpha, "alpha")
-    return clamp_step_unchecked(qdot, alpha)
+    if weights is not None:
+        weights = _checks.finite_array(weights, "weights")
+        if np.any(weights < 0):
+            raise ValueError("weights must be non-negative")
+        try:
+            np.broadcast_to(weights, qdot.shape)
+        except ValueError:
+            raise ValueError(
+                f"weights of shape {weights.shape} must broadcast against qdot {qdot.shape}"
+            ) from None
+    return clamp_step_unchecked(qdot, alpha, weights)
 
 
-def clamp_step_unchecked(qdot, alpha):
-    length = np.linalg.norm(qdot)
+def clamp_step_unchecked(qdot, alpha, weights=None):
+    length = np.linalg.norm(qdot if weights is None else qdot * weights)
     return qdot * (alpha / length) if length > alpha else qdot

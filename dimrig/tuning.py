@@ -284,11 +284,22 @@ def with_models(controller, model, tuning=None, seed=0):
 
 
 def run_experiment(
-    world, task, iterations, *, k, model=None, noise=0.0, seed=0, progress=None, **options
+    world,
+    task,
+    iterations,
+    *,
+    k,
+    model=None,
+    noise=0.0,
+    seed=0,
+    progress=None,
+    stop=None,
+    **options,
 ):
     """The experiments' main loop: a Controller for `world` (`options` are its keywords: lam,
     beta, alpha, rotation, ...), driven as the experiment's `k` and `model` ask (`tuner`,
-    `with_models`), run for `iterations` with sensor `noise`. Returns the History."""
+    `with_models`), run for `iterations` (or until the rule `stop`, `loop.Converged`) with
+    sensor `noise`. Returns the History."""
     tuning = tuner(k, seed)
     controller = Controller.for_world(world, k=tuning.k if tuning else k, **options)
     tuning = with_models(controller, model, tuning, seed)
@@ -301,4 +312,5 @@ def run_experiment(
         seed=seed,
         tuner=tuning,
         progress=progress,
+        stop=stop,
     )

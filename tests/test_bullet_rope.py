@@ -82,6 +82,25 @@ def test_a_blow_up_raises():
             world.move_grippers([[0.0, 0.0, 0.0, 0, 0, 0]])
 
 
+def test_the_blow_up_bound_is_scaled_to_the_object():
+    import pybullet
+
+    # A 25 cm rope: one capsule flung 1.5 m off is a blow-up (it was not, under the old
+    # bound of 100 m); 30 cm off, within three times the rope's size, it is left for the
+    # History to record as a tear.
+    for offset, blows_up in ((1.5, True), (0.3, False)):
+        with BulletRope(n=10, length=0.25) as world:
+            where = world.sense_points()[5] + [0.0, offset, 0.0]
+            pybullet.resetBasePositionAndOrientation(
+                world.capsules[5], where.tolist(), [0, 0, 0, 1], physicsClientId=world.client
+            )
+            if blows_up:
+                with pytest.raises(SimulationError, match="times its natural size"):
+                    world._check_sane()
+            else:
+                world._check_sane()
+
+
 def test_fifty_worlds_in_a_row_leave_nothing_behind():
     import pybullet
 

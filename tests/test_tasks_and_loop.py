@@ -140,3 +140,46 @@ def test_run_reports_its_progress_after_each_iteration():
     calls = []
     history = planar_winding(iterations=5, progress=lambda done, total: calls.append((done, total)))
     assert calls == [(1, 5), (2, 5), (3, 5), (4, 5), (5, 5)] and len(history) == 5
+
+
+def test_converged_stops_when_the_best_coverage_stops_rising():
+    rule = dimrig.loop.Converged(window=3, gain=0.01)
+    rising = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    assert rule.at(rising) is None  # still gaining 10 points every iteration
+    # a plateau with a dip (a torn iteration) and no new best for three iterations
+    plateau = [0.1, 0.5, 0.8, 0.805, 0.2, 0.809, 0.81]
+    assert rule.at(plateau) == 6  # the best of 0.805, 0.2, 0.809 is 0.9 point above 0.8
+    assert not rule.done(plateau[:5]) and rule.done(plateau[:6])
+    # a late rise counts: the best of the window is what matters, not its last value
+    assert rule.at([0.1, 0.5, 0.5, 0.5, 0.7, 0.2]) is None
+    with pytest.raises(ValueError, match="window"):
+        dimrig.loop.Converged(window=0)
+
+
+def test_run_with_a_stop_rule_ends_when_coverage_stops_improving():
+    world, _, controller = _rigid_setup()
+    # targets the rigid object covers at once: coverage is constant, so the rule stops it at
+    # the first iteration past its window
+    task = Coverage(world.sense_points().copy(), covered=0.01)
+    calls = []
+    history = dimrig.run(
+        world,
+        task,
+        controller,
+        iterations=50,
+        stop=dimrig.loop.Converged(window=5, gain=0.01),
+        progress=lambda done, total: calls.append((done, total)),
+    )
+    assert len(history) == 6
+    assert calls[-1] == (6, 6)  # a bar told the run is complete, not at 6 of 50
+    with pytest.raises(ValueError, match="coverage"):
+        world, matching, controller = _rigid_setup()
+        dimrig.run(world, matching, controller, 5, stop=dimrig.loop.Converged())
+
+
+def test_history_torn_lists_the_iterations_past_twice_the_natural_distance():
+    world, task, controller = _rigid_setup()
+    history = dimrig.run(world, task, controller, iterations=5)
+    assert len(history.torn) == 0
+    history.stretch[[1, 3]] = [1.5, 1.0]  # 1.0 is twice the distance exactly: not yet torn
+    np.testing.assert_array_equal(history.torn, [1])

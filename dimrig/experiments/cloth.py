@@ -4,7 +4,8 @@
 import numpy as np
 
 from .. import Controller, _checks, run
-from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
+from ..loop import Converged
+from ..scenes import BULLET_UNIT, TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
 from ..tuning import run_experiment
 from ..users import ScriptedUser
@@ -15,13 +16,15 @@ LAM = 0.005  # Algorithm 1's lambda, 0.1 Bullet units (Sections V.B-D)
 COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (book/notes.md)
 # The paper's cloth, 45 x 45 nodes 1.1 cm apart, covering a target within 1 cm. With the 15 x 15
 # cloth's springs (40) and time step (1/240 s) it blows up in pybullet as it reaches the table
-# (measured 2026-12-14: strain 1300 ten commands in); a time step of 1/720 s keeps it whole,
-# and springs of 120 let it settle with no pair past lambda (0 of 2 049 300; 1.1 % at 40). The
-# sub-steps give a command the same simulated time as at 15 x 15 (30 x 1/720 = 10 x 1/240 s).
-# It costs about 2.6 s an iteration on this project's machine, 18 minutes a 400-iteration run.
+# (measured 2026-12-14: strain 1300 ten commands in). Springs of 120 let it settle with no pair
+# past lambda. At 1/720 s a step (what --paper-scale ran until 2026-12-17) the cloth snags on
+# the table's corners and comes apart for a few iterations at a time; at 1/1440 s it stays whole,
+# and 8 + 4 sub-steps make a command cheaper than 12 + 18 at 1/720 s (the settings tried, their
+# cost and their tears: benchmarks/README.md, benchmarks/cloth_settings.py).
 PAPER_SCALE = dict(
-    n=45, covered=0.01, stiffness=120.0, dt=1.0 / 720.0, steps_per_command=12, settle_steps=18
+    n=45, covered=0.01, stiffness=120.0, dt=1.0 / 1440.0, steps_per_command=8, settle_steps=4
 )
+SETTLE_SECONDS = 50 * 10 / 240  # simulated time to let the laid cloth drape: 15 x 15's 50 commands
 GRIPPER_RADIUS = 0.005
 
 
@@ -59,6 +62,8 @@ def cloth_spreading(
     rotation_scale=50.0,
     pinch=2,
     jitter=0.0,
+    radian_length=BULLET_UNIT,
+    converge=False,
     model=None,
     progress=None,
     **cloth,
@@ -90,6 +95,11 @@ def cloth_spreading(
     models; `tuning.with_models`). `cloth` goes to `BulletCloth` (its mass, stiffness, and
     the world's dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the paper's 45 x 45
     cloth.
+    The step clamp counts a radian of gripper rotation as `radian_length` metres, by default
+    the paper's Bullet unit (`scenes.BULLET_UNIT`, 0.05 m: its clamp took one norm over Bullet
+    units and radians); 1.0 takes the norm over metres and radians, as printed. With
+    `converge=True` the run goes on until the coverage stops improving (`loop.Converged`:
+    less than 1 point gained over the last 100 iterations), `iterations` then being a cap.
     Returns the History, whose `coverage` is the fraction of the table's targets covered.
     """
     task = Coverage(table_targets(), covered=covered)
@@ -106,7 +116,7 @@ def cloth_spreading(
         jitter=jitter,
         **cloth,
     ) as world:
-        _settle(world, 50)
+        _settle(world, settle_commands(world))
         return run_experiment(
             world,
             task,
@@ -121,7 +131,15 @@ def cloth_spreading(
             alpha=alpha,
             rotation=rotation,
             rotation_scale=rotation_scale,
+            radian_length=radian_length,
+            stop=Converged() if converge else None,
         )
+
+
+def settle_commands(world):
+    """How many still commands give `world` `SETTLE_SECONDS` of simulated time to settle in."""
+    command = world.dt * (world.steps_per_command + world.settle_steps)
+    return max(1, round(SETTLE_SECONDS / command))
 
 
 def _settle(world, commands):

@@ -16,6 +16,10 @@ from dataclasses import dataclass
 
 from .beyond import draw_ext1, draw_ext2, fd_runs, tuning_runs
 from .cloth import (
+    clamp_paper_runs,
+    clamp_runs,
+    draw_clamp,
+    draw_clamp_paper,
     draw_fig5,
     draw_fig5_paper,
     draw_fig7,
@@ -113,6 +117,14 @@ FIGURES = [
         draw_fig8,
     ),
     Figure(
+        "fig5-clamp",
+        "(not in the paper's figures) Cloth spreading with Algorithm 3's step clamp in the "
+        "paper's units and in metres",
+        "experiments.cloth_spreading(radian_length=...) (chapter 7)",
+        clamp_runs,
+        draw_clamp,
+    ),
+    Figure(
         "fig5-paper-scale",
         "Snapshots of the cloth spreading across a table (at the paper's 45 x 45 nodes)",
         "experiments.cloth_spreading(**PAPER_SCALE), `--paper-scale` (chapter 7)",
@@ -126,6 +138,16 @@ FIGURES = [
         "experiments.cloth_spreading(**PAPER_SCALE), `--paper-scale` (chapter 7)",
         fig7_paper_runs,
         draw_fig7_paper,
+        paper_scale=True,
+    ),
+    Figure(
+        "fig5-clamp-paper-scale",
+        "(not in the paper's figures) The step clamp in the paper's units and in metres (at "
+        "45 x 45 nodes)",
+        "experiments.cloth_spreading(**PAPER_SCALE, radian_length=...), `--paper-scale` "
+        "(chapter 7)",
+        clamp_paper_runs,
+        draw_clamp_paper,
         paper_scale=True,
     ),
     Figure(

@@ -7,6 +7,7 @@ from importlib import resources
 from pathlib import Path
 
 from . import FIGURES, sweeps
+from .output import torn
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -138,7 +139,9 @@ def main(argv=None):
                 fresh=fresh,
                 progress=figure.name,
             )
-            made[figure.name] = figure.draw(out, args.quick, results)
+            paths, shows, compared = figure.draw(out, args.quick, results)
+            tore = torn(results)
+            made[figure.name] = (paths, f"{shows}; {tore}" if tore else shows, compared)
             print(f"{figure.name}: wrote {', '.join(str(p) for p in made[figure.name][0])}")
     index = out / "README.md"
     previous = index.read_text() if index.exists() else ""

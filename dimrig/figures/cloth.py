@@ -7,9 +7,19 @@ from functools import partial
 import numpy as np
 
 from ..experiments.cloth import COVERED, PAPER_SCALE
-from ..scenes import TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
+from ..loop import Converged
+from ..scenes import BULLET_UNIT, TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
 from .output import bands, median_range, save
-from .runs import PAPER_SEEDS, SEEDS, by_value, every_seed, spreading_run
+from .runs import (
+    CLAMP_PAPER_SEEDS,
+    PAPER_CAP,
+    PAPER_SEEDS,
+    SEEDS,
+    by_value,
+    every_seed,
+    held,
+    spreading_run,
+)
 
 fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
 PAPER_STEM = (
@@ -17,9 +27,41 @@ PAPER_STEM = (
 )
 
 
-def paper_scale_run(quick, noise=0.0, seed=0):
-    """A Run of the cloth spreading at the paper's 45 x 45 nodes and 1 cm coverage radius."""
-    return spreading_run(quick, noise=noise, seed=seed, **PAPER_SCALE)
+def paper_scale_run(quick, noise=0.0, seed=0, **options):
+    """A Run of the cloth spreading at the paper's 45 x 45 nodes and 1 cm coverage radius, on
+    until its coverage stops improving (`loop.Converged`) or `PAPER_CAP` iterations."""
+    return spreading_run(
+        quick,
+        noise=noise,
+        seed=seed,
+        iterations=PAPER_CAP[bool(quick)],
+        converge=True,
+        **PAPER_SCALE,
+        **options,
+    )
+
+
+def convergence(results):
+    """The sentence on how a figure's runs ended, by the book's one rule (`loop.Converged`):
+    where each run to convergence stopped, or whether fixed-length runs had converged."""
+    rule = Converged()
+    said = (
+        f"converged meaning the best coverage of the last {rule.window} iterations less than "
+        f"{100 * rule.gain:.0f} point above the best before them"
+    )
+    ends = [rule.at(h.coverage) for h in results]
+    lengths = [len(h) for h in results]
+    if all(end == length for end, length in zip(ends, lengths, strict=True)):
+        return f"every run stopped when it converged ({said}), at iterations " + ", ".join(
+            str(length) for length in lengths
+        )
+    converged = [end for end in ends if end is not None]
+    return (
+        f"{len(converged)} of {len(results)} runs had converged by their {max(lengths)} "
+        f"iterations ({said}"
+        + (f"; at iterations {', '.join(map(str, converged))}" if converged else "")
+        + ")"
+    )
 
 
 def fig5_paper_runs(quick):
@@ -53,10 +95,11 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
     data = out / f"fig5-cloth-spreading{stem}.npz"
     np.savez_compressed(
         data,
-        errors=np.stack([h.errors for h in results]),
-        coverage=np.stack([h.coverage for h in results]),
+        errors=held([h.errors for h in results]),
+        coverage=held([h.coverage for h in results]),
+        stretch=held([h.stretch for h in results]),
+        lengths=np.array([len(h) for h in results]),  # the rows are held past each length
         commands=history.commands,
-        stretch=np.stack([h.stretch for h in results]),
     )
     replay = save_replay(
         out / f"fig5-cloth-spreading{stem}-replay.html",
@@ -90,7 +133,7 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
         + f" degrees in all (the sum of its steps' rotation angles, seed {seeds[quick][0]}); "
         f"the largest strain of any pair during control, its median over the iterations "
         f"{median_range(typical, 0, 100)} %, above 100 % in {median_range(torn, 0)} iterations "
-        f"(its peak {median_range(strain, 0, 100)} %)"
+        f"(its peak {median_range(strain, 0, 100)} %); {convergence(results)}"
     )
     differs = (
         f"the paper's cloth covered the table at low noise; ours, {n} x {n} nodes at the "
@@ -107,9 +150,9 @@ def _cloth_sigmas(quick):
 
 
 def _paper_sigmas(quick):
-    """Three noise levels at 45 x 45, not four, for the time: none, 10 mm and 20 mm, where
-    the paper's cloth diverged."""
-    return [0.0, 0.02] if quick else [0.0, 0.01, 0.02]
+    """Two noise levels at 45 x 45, for the time: none, and 20 mm, where the paper's cloth
+    diverged."""
+    return [0.0, 0.02]
 
 
 def fig7_runs(quick):
@@ -134,8 +177,7 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
     names."""
     sigmas, seeds = sigmas(quick), seeds[quick]
     curves = by_value(sigmas, results, seeds)
-    covered = np.array([100 * h.coverage for h in results]).reshape(len(sigmas), len(seeds), -1)
-    coverage = dict(zip(sigmas, covered, strict=True))
+    coverage = {s: 100 * c for s, c in by_value(sigmas, results, seeds, "coverage").items()}
     png, data = bands(
         out,
         f"fig7-cloth-spreading-noise{stem}",
@@ -152,6 +194,7 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
         f"final coverage by noise level, median (range) over {len(seeds)} seeds: {finals}; "
         f"runs that ended with rho above its start: "
         + ", ".join(f"{1000 * s:.0f} mm: {diverged[s]}" for s in sigmas)
+        + f"; {convergence(results)}"
     )
     high = sigmas[-1]
     medians = [np.median(coverage[s][:, -1]) for s in sigmas]
@@ -172,3 +215,70 @@ draw_fig5_paper = partial(
     draw_fig5, stem=PAPER_STEM, covered=PAPER_SCALE["covered"], seeds=PAPER_SEEDS, every=8
 )
 draw_fig7_paper = partial(draw_fig7, stem=PAPER_STEM, sigmas=_paper_sigmas, seeds=PAPER_SEEDS)
+
+
+# -- the step clamp in the paper's units (chapter 7) ------------------------------------------
+
+RADIAN_LENGTHS = (BULLET_UNIT, 1.0)  # the clamp's radian: the paper's 5 cm (default), 1 m
+
+
+def _clamped(make, quick, seeds):
+    """Runs of `make` with each clamp; the default's runs are those of Figs. 5 and 7."""
+    return [
+        make(quick, seed=seed, **({} if length == BULLET_UNIT else {"radian_length": length}))
+        for length in RADIAN_LENGTHS
+        for seed in seeds[quick]
+    ]
+
+
+def clamp_runs(quick):
+    return _clamped(spreading_run, quick, SEEDS)
+
+
+def clamp_paper_runs(quick):
+    return _clamped(paper_scale_run, quick, CLAMP_PAPER_SEEDS)
+
+
+def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
+    """Coverage against iteration with the step clamp counting a radian as 5 cm (the paper's
+    Bullet unit) and as 1 m, and how far the grippers translate and turn a step."""
+    seeds = seeds[quick]
+    coverage = {
+        length: 100 * curves
+        for length, curves in by_value(RADIAN_LENGTHS, results, seeds, "coverage").items()
+    }
+    png, data = bands(
+        out,
+        f"fig5-clamp{stem}",
+        coverage,
+        lambda length: f"a radian counted as {100 * length:g} cm",
+        ylabel="table covered (%)",
+    )
+    runs = {
+        length: results[i * len(seeds) : (i + 1) * len(seeds)]
+        for i, length in enumerate(RADIAN_LENGTHS)
+    }
+    said = []
+    for length, histories in runs.items():
+        # per gripper and step, over the whole run: mm translated, mrad turned
+        moved = [1000 * np.linalg.norm(h.commands[:, :, :3], axis=2).mean() for h in histories]
+        turned = [1000 * np.linalg.norm(h.commands[:, :, 3:], axis=2).mean() for h in histories]
+        said.append(
+            f"a radian counted as {100 * length:g} cm: coverage at the end "
+            f"{median_range(coverage[length][:, -1], 0)} %, each gripper translating "
+            f"{median_range(moved, 2)} mm and turning {median_range(turned, 2)} mrad a step"
+        )
+    n = round(np.sqrt(results[0].points.shape[1]))
+    shows = (
+        f"cloth {n} x {n}, median (range) over {len(seeds)} seeds; " + "; ".join(said)
+    ) + f"; {convergence(results)}"
+    gained = np.median(coverage[BULLET_UNIT][:, -1]) - np.median(coverage[1.0][:, -1])
+    differs = (
+        f"the paper's clamp took one norm over Bullet units (5 cm) and radians; ours, in metres, "
+        f"counts a radian as 5 cm too by default (`radian_length`); counting it as 1 m instead "
+        f"changes the median final coverage by {-gained:+.0f} points at {n} x {n}"
+    )
+    return [png, data], shows, differs
+
+
+draw_clamp_paper = partial(draw_clamp, stem=PAPER_STEM, seeds=CLAMP_PAPER_SEEDS)

@@ -49,3 +49,33 @@ def bands(out, name, curves, label, ylabel="rho (m)", extra=None):
         arrays["extra"] = np.stack(list(extra[0].values()))
     np.savez_compressed(data, **arrays)
     return png, data
+
+
+def histories_in(results):
+    """The Histories among a figure's results (which may also hold tuples, lists or dicts)."""
+    from ..loop import History
+
+    if isinstance(results, History):
+        return [results]
+    if isinstance(results, dict):
+        results = list(results.values())
+    if isinstance(results, (list, tuple)):
+        return [h for item in results for h in histories_in(item)]
+    return []
+
+
+def torn(results):
+    """The index's sentence on whether the simulator tore the object in any of a figure's
+    runs (`History.torn`: a pair more than twice its natural distance apart), so that no figure
+    is drawn from a torn run without saying so; "" for a figure without runs of the loop."""
+    histories = histories_in(results)
+    if not histories:
+        return ""
+    counts = [len(h.torn) for h in histories]
+    if not any(counts):
+        return f"the simulated object tore in none of its {len(histories)} runs"
+    return (
+        f"the SIMULATOR TORE the object (a pair past twice its natural distance) in "
+        f"{sum(c > 0 for c in counts)} of its {len(histories)} runs, {sum(counts)} iterations "
+        f"in all"
+    )

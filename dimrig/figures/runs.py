@@ -11,17 +11,19 @@ from . import sweeps
 
 SEEDS = {False: [0, 1, 2, 3, 4], True: [0, 1]}  # full, quick: Figs. 2-5, 7 and ext1
 FD_SEEDS = {False: [0, 1, 2], True: [0, 1]}  # ext2: each of its studies restarts a world 60 times
-# --paper-scale: the 45 x 45 cloth costs about 18 minutes a 400-iteration run (2.6 s an
-# iteration), so its figures have two seeds, not five
-PAPER_SEEDS = {False: [0, 1], True: [0]}
+PAPER_SEEDS = {False: [0, 1, 2, 3, 4], True: [0]}  # --paper-scale: the 45 x 45 cloth
+CLAMP_PAPER_SEEDS = {False: [0, 1, 2], True: [0]}  # --paper-scale's clamp counted in metres
+# --paper-scale's runs go on until their coverage stops improving (`loop.Converged`), up to a
+# cap: full, quick
+PAPER_CAP = (2000, 120)
 JITTER = 0.005  # metres: where the object is laid, drawn per seed
 ITERATIONS = {"rope_winding": (800, 40), "cloth_spreading": (400, 120)}  # full, quick
 
 
 def experiment_run(name, short, **kwargs):
     """A Run of dimrig.experiments.<name> at the registry's own length for it (`ITERATIONS`,
-    full or `short`), spelled out so that the cache key holds it."""
-    if name in ITERATIONS:
+    full or `short`) unless `kwargs` give one, spelled out so that the cache key holds it."""
+    if name in ITERATIONS and "iterations" not in kwargs:
         kwargs["iterations"] = ITERATIONS[name][bool(short)]
     return sweeps.Run(f"dimrig.experiments:{name}", kwargs)
 
@@ -52,7 +54,16 @@ def every_seed(make):
     return lambda quick: [make(quick, seed=seed) for seed in SEEDS[quick]]
 
 
-def by_value(values, results, seeds):
-    """{value: (seeds, T) errors} from results listed value by value, seed by seed."""
-    errors = np.array([h.errors for h in results]).reshape(len(values), len(seeds), -1)
-    return dict(zip(values, errors, strict=True))
+def held(curves):
+    """(runs, T) one row a run, from curves of unequal length (runs that stopped when they
+    converged): each held at its last value up to the longest, as its run left it."""
+    curves = [np.asarray(c, dtype=float) for c in curves]
+    longest = max(len(c) for c in curves)
+    return np.stack([np.pad(c, (0, longest - len(c)), mode="edge") for c in curves])
+
+
+def by_value(values, results, seeds, field="errors"):
+    """{value: (seeds, T) curves} of each History's `field` (rho by default) from results
+    listed value by value, seed by seed; runs that stopped early are `held`."""
+    curves = held([getattr(h, field) for h in results]).reshape(len(values), len(seeds), -1)
+    return dict(zip(values, curves, strict=True))

@@ -17,6 +17,9 @@ from ..kinematics import apply_twist
 from .planar import SimulationError
 
 ALL_DOFS = (0, 1, 2, 3, 4, 5)
+# An intact object's points spread over at most sqrt(3) times its natural size (the diagonal
+# of its rest shape's bounding box): past 3 times, the simulator has blown it apart.
+BLOWN_UP = 3.0
 
 
 def bullet_quaternion(R):
@@ -65,6 +68,7 @@ class BulletWorld:
             self._call(p.resetSimulation, p.RESET_USE_DEFORMABLE_WORLD)
         self._grippers = []  # pybullet body ids
         self._holds = {}  # gripper index -> the constraints by which it holds the object
+        self._natural_size = None  # of the rest shape, once the subclass has set it
         self.grasped = []
         self.obstacles = []  # pybullet body ids: the table first
         self._call(p.setGravity, 0.0, 0.0, -9.81)
@@ -205,9 +209,23 @@ class BulletWorld:
         self._check_sane()
 
     def _check_sane(self):
+        """Raise if the simulation blew up: a point is NaN, or the points spread over more
+        than `BLOWN_UP` times the object's natural size (the diagonal of its rest shape's
+        bounding box), which no intact object can (its points stay within its geodesic
+        diameter of each other). Tears short of that are recorded, not raised: see
+        `History.torn`."""
         points = self.sense_points()
-        if not np.all(np.isfinite(points)) or np.abs(points).max() > 100.0:
+        if self._natural_size is None:
+            self._natural_size = float(np.linalg.norm(np.ptp(self.rest_points, axis=0)))
+        if not np.all(np.isfinite(points)):
             raise SimulationError(
-                f"{type(self).__name__} blew up (a point is NaN or over 100 m away): lower dt, "
-                f"the step alpha or the stiffness"
+                f"{type(self).__name__} blew up (a point is NaN): lower dt, the step alpha or "
+                f"the stiffness"
+            )
+        spread = float(np.linalg.norm(np.ptp(points, axis=0)))
+        if spread > BLOWN_UP * self._natural_size:
+            raise SimulationError(
+                f"{type(self).__name__} blew up: its points spread over {spread:.3g} m, more "
+                f"than {BLOWN_UP} times its natural size ({self._natural_size:.3g} m); lower "
+                f"dt, the step alpha or the stiffness"
             )

@@ -63,6 +63,9 @@ class BulletCloth(BulletWorld):
         stiffness=40.0,
         damping=0.1,
         friction=0.5,
+        margin=0.005,
+        bending=True,
+        sdf_voxel=None,
         **options,
     ):
         self.n = _checks.count(n, "n", minimum=2)
@@ -73,6 +76,10 @@ class BulletCloth(BulletWorld):
         stiffness = _checks.positive(stiffness, "stiffness")
         damping = _checks.nonnegative(damping, "damping")
         friction = _checks.nonnegative(friction, "friction")
+        margin = _checks.positive(margin, "margin")
+        bending = _checks.flag(bending, "bending")
+        if sdf_voxel is not None:
+            sdf_voxel = _checks.positive(sdf_voxel, "sdf_voxel")
         grasp = [[0], [self.n - 1]] if grasp is None else grasp
         grasp = _checks.grasp_sets(grasp, self.n * self.n, "grasp")
         if table is not None:
@@ -82,6 +89,9 @@ class BulletCloth(BulletWorld):
         corner = laid_at(corner, seed, jitter)
         super().__init__(deformable=True, **options)
         self.seed = seed
+        if sdf_voxel is not None:
+            # the cell of the signed-distance fields by which Bullet finds the cloth's contacts
+            self._call(p.setPhysicsEngineParameter, sparseSdfVoxelSize=sdf_voxel)
 
         self.rest_points = flat_grid(self.n, self.size, corner, height)
         # Laid flat, the square is convex: its geodesic distances are the Euclidean ones
@@ -98,7 +108,7 @@ class BulletCloth(BulletWorld):
                 scale=1.0,
                 mass=mass,
                 useNeoHookean=0,
-                useBendingSprings=1,
+                useBendingSprings=int(bending),
                 useMassSpring=1,
                 springElasticStiffness=stiffness,
                 springDampingStiffness=damping,
@@ -106,7 +116,7 @@ class BulletCloth(BulletWorld):
                 useSelfCollision=0,
                 frictionCoeff=friction,
                 useFaceContact=1,
-                collisionMargin=0.005,
+                collisionMargin=margin,
             )
         if table is not None:
             x, y, half_width, half_depth, top = table
