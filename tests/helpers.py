@@ -63,9 +63,12 @@ class RigidWorld:
 CALLS = []  # what `square` was called with, for the sweep tests
 
 
-def square(x, fail_if=None):
-    """A cheap run for the sweep tests; interrupted (as by Ctrl-C) while `fail_if` exists."""
+def square(x, fail_if=None, error=False):
+    """A cheap run for the sweep tests; interrupted (as by Ctrl-C) while `fail_if` exists, or
+    failing with a RuntimeError then if `error`."""
     if fail_if is not None and os.path.exists(fail_if):
+        if error:
+            raise RuntimeError("this run fails")
         raise KeyboardInterrupt
     CALLS.append(x)
     return np.full(3, x * x)

@@ -148,3 +148,16 @@ def test_bad_arguments_get_one_line_and_a_nonzero_exit(tmp_path, arguments, mess
     assert result.returncode == 2
     lines = [line for line in result.stderr.splitlines() if "pybullet build" not in line]
     assert len(lines) == 1 and message in lines[0], result.stderr
+
+
+def test_a_failing_run_does_not_stop_the_others(tmp_path):
+    cache = sweeps.Cache(tmp_path / "cache")
+    marker = tmp_path / "fail"
+    marker.touch()
+    failing = sweeps.Run("tests.helpers:square", {"x": 7, "fail_if": str(marker), "error": True})
+    runs = [failing] + _squares([2, 3])
+    CALLS.clear()
+    with pytest.raises(sweeps.RunsFailed, match="1 of 3 runs failed.*'x': 7"):
+        sweeps.compute(runs, cache=cache, log=None)
+    assert CALLS == [2, 3]  # the runs after the failure went on, and were cached
+    assert cache.get(runs[1]) is not None and cache.get(runs[2]) is not None

@@ -128,9 +128,21 @@ def main(argv=None):
     except sweeps.ExecutorError as error:
         parser.error(str(error))
     with executor:  # entered at once: nothing can fail between making it and closing it
-        for figure in FIGURES:
-            if figure.name not in args.only:
-                continue
+        wanted = [figure for figure in FIGURES if figure.name in args.only]
+        # Every requested figure's runs in one sweep first, so that no worker idles while the
+        # last runs of one figure finish before the next figure's start; the figures then
+        # find them in the cache (and in `fresh`, under --force).
+        everything = [run for figure in wanted for run in figure.runs(args.quick)]
+        sweeps.compute(
+            everything,
+            executor=executor,
+            cache=cache,
+            force=args.force,
+            fresh=fresh,
+            progress="runs",
+            keep=False,
+        )
+        for figure in wanted:
             results = sweeps.compute(
                 figure.runs(args.quick),
                 executor=executor,

@@ -132,6 +132,10 @@ class Cache:
         except Exception:  # a damaged file (unpickling can fail many ways) is a miss
             return None
 
+    def has(self, run):
+        """Whether a result is kept for `run` (without reading it)."""
+        return self.path(run).exists()
+
     def put(self, run, result):
         self.folder.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=self.folder, suffix=".part")
@@ -225,33 +229,74 @@ def _call(run):
     return run()
 
 
+class RunsFailed(RuntimeError):
+    """Some runs of a sweep raised; the others were computed (and cached) all the same."""
+
+
 def _as_finished(executor, runs):
-    """(run, result) pairs as the runs finish; on an error, the rest are cancelled."""
+    """(run, result) pairs as the runs finish. A run that raises does not stop the others
+    (hours of paper-scale runs are not lost to one blow-up): once they are done, RunsFailed
+    names the failures. An interruption (KeyboardInterrupt) cancels the rest."""
+    failed = []
     if isinstance(executor, SerialExecutor):  # one at a time, each result kept as it comes
         for run in runs:
-            yield run, run()
-        return
-    futures = {executor.submit(_call, run): run for run in runs}
-    try:
-        for future in as_completed(futures):
-            yield futures[future], future.result()
-    finally:
-        for future in futures:
-            future.cancel()
+            try:
+                result = run()
+            except Exception as error:
+                failed.append((run, error))
+                continue
+            yield run, result
+    else:
+        futures = {executor.submit(_call, run): run for run in runs}
+        try:
+            for future in as_completed(futures):
+                try:
+                    result = future.result()
+                except Exception as error:
+                    failed.append((futures[future], error))
+                    continue
+                yield futures[future], result
+        finally:
+            for future in futures:
+                future.cancel()
+    if failed:
+        run, error = failed[0]
+        raise RunsFailed(
+            f"{len(failed)} of {len(runs)} runs failed; the first, {run.function} with "
+            f"{run.kwargs}: {type(error).__name__}: {error}"
+        ) from error
 
 
-def compute(runs, *, executor=None, cache=None, force=False, fresh=None, progress=None, log=print):
+def compute(
+    runs,
+    *,
+    executor=None,
+    cache=None,
+    force=False,
+    fresh=None,
+    progress=None,
+    log=print,
+    keep=True,
+):
     """The results of `runs`, in order: from the cache where they are, computed on
     `executor` (default: in this process) where they are not or when `force`. Each result
     is cached as it arrives. `fresh`, a set, collects the runs computed, and `force` spares
     the runs already in it (a run shared by two figures is recomputed once). `progress`: a
-    label for a tqdm bar over the computed runs and a line of how many came from the cache."""
+    label for a tqdm bar over the computed runs and a line of how many came from the cache.
+    `keep=False` (with a cache) only fills the cache and returns None: nothing is held in
+    memory."""
     runs = list(runs)
     fresh = set() if fresh is None else fresh
     results = {}
     pending = []
+    if not keep and cache is None:
+        raise ValueError("keep=False needs a cache to keep the results in")
     for run in dict.fromkeys(runs):  # each distinct run once
         recompute = force and run not in fresh
+        if not keep and not recompute:
+            if not cache.has(run):
+                pending.append(run)
+            continue
         hit = None if (recompute or cache is None) else cache.get(run)
         if hit is None:
             pending.append(run)
@@ -261,7 +306,8 @@ def compute(runs, *, executor=None, cache=None, force=False, fresh=None, progres
         bar = _bar(len(pending), progress)
         try:
             for run, result in _as_finished(executor or SerialExecutor(), pending):
-                results[run] = result
+                if keep:
+                    results[run] = result
                 fresh.add(run)
                 if cache is not None:
                     cache.put(run, result)  # at once: an interruption keeps what is done
@@ -269,9 +315,9 @@ def compute(runs, *, executor=None, cache=None, force=False, fresh=None, progres
         finally:
             bar.close()
     if log is not None and progress:
-        hits = len(results) - len(pending)  # distinct runs: a repeated one counts once
+        hits = len(dict.fromkeys(runs)) - len(pending)  # distinct runs: a repeated one once
         log(f"{progress}: {hits} runs from the cache, {len(pending)} computed")
-    return [results[run] for run in runs]
+    return [results[run] for run in runs] if keep else None
 
 
 class _NoBar:
