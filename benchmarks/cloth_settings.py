@@ -47,7 +47,7 @@ SETTINGS = {
     "dt 1/1440, 12 + 6": dict(
         BEFORE, dt=1 / 1440, steps_per_command=12, settle_steps=6, radian_length=1.0
     ),
-    "dt 1/1440, 8 + 4": dict(
+    "dt 1/1440, 8 + 4 (PAPER_SCALE)": dict(
         BEFORE, dt=1 / 1440, steps_per_command=8, settle_steps=4, radian_length=1.0
     ),
     "dt 1/1080, 8 + 4": dict(
@@ -60,10 +60,12 @@ SETTINGS = {
 }
 
 
-def measure(name, iterations):
-    """One setting's row, computed in this process."""
+def measure(name, iterations, settle=None):
+    """One setting's row, computed in this process; `settle` still commands before control
+    (default: the experiment's own, `SETTLE_SECONDS` of simulated time)."""
     from scipy.spatial.distance import pdist, squareform
 
+    import dimrig.experiments.cloth as experiment
     from dimrig.experiments.cloth import LAM, PAPER_SCALE, cloth_spreading
     from dimrig.figures.runs import JITTER
     from dimrig.worlds import SimulationError
@@ -78,12 +80,20 @@ def measure(name, iterations):
         spent.append(time.perf_counter() - start)
 
     BulletWorld.move_grippers = timed
+    settling = []
+    own = experiment.settle_commands
+
+    def settle_commands(world):
+        settling.append(own(world) if settle is None else settle)
+        return settling[-1]
+
+    experiment.settle_commands = settle_commands
     options = dict(PAPER_SCALE, **SETTINGS[name])
     start = time.perf_counter()
     try:
         history = cloth_spreading(iterations=iterations, seed=0, jitter=JITTER, **options)
     except SimulationError as error:
-        return {"setting": name, "error": str(error), "commands": len(spent)}
+        return {"setting": name, "error": str(error), "commands": len(spent), "settle": settling}
     wall = time.perf_counter() - start
     n = options["n"]
     from dimrig.scenes import flat_grid
@@ -104,7 +114,7 @@ def measure(name, iterations):
     return {
         "tears": tears,
         "setting": name,
-        "command_s": float(np.median(spent[50:])),  # the first 50 settle the cloth
+        "command_s": float(np.median(spent[settling[0] :])),  # after the cloth has settled
         "rest_strain": float(history.stretch[0]),
         "rest_pairs_past_lambda": int(np.sum(settled - rest > LAM)),
         "torn_iterations": int(np.sum(during > 1.0)),
@@ -136,10 +146,13 @@ def main():
     parser.add_argument("--iterations", type=int, default=400)
     parser.add_argument("--only", nargs="*", default=list(SETTINGS))
     parser.add_argument("--json", help="also append each setting's measurements to this file")
+    parser.add_argument(
+        "--settle-commands", type=int, help="still commands before control (default: 2.08 s)"
+    )
     parser.add_argument("--one", help=argparse.SUPPRESS)  # a worker: measure this one
     args = parser.parse_args()
     if args.one:
-        print(json.dumps(measure(args.one, args.iterations)))
+        print(json.dumps(measure(args.one, args.iterations, args.settle_commands)))
         return
     unknown = [name for name in args.only if name not in SETTINGS]
     if unknown:
@@ -150,8 +163,12 @@ def main():
     )
     print("| --- | --- | --- | --- | --- |")
     for name in args.only:
+        settle = (
+            [] if args.settle_commands is None else ["--settle-commands", str(args.settle_commands)]
+        )
         out = subprocess.run(
-            [sys.executable, __file__, "--one", name, "--iterations", str(args.iterations)],
+            [sys.executable, __file__, "--one", name, "--iterations", str(args.iterations)]
+            + settle,
             check=True,
             capture_output=True,
             text=True,

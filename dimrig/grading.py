@@ -24,6 +24,7 @@ import tempfile
 from pathlib import Path
 
 from .figures import sweeps
+from .lifetime import child_environment
 from .submission import REGISTRY, NotGradable, chapter_of, extract
 
 COLUMNS = ["submission", "exercise", "points", "max_points", "feedback"]
@@ -70,15 +71,17 @@ def _run_worker(path, code, entries, timeout):
         spec_file = Path(scratch) / "spec.json"
         spec_file.write_text(json.dumps(spec))
         token = secrets.token_hex(16)
-        env = {
-            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
-            "HOME": scratch,
-            "TMPDIR": str(Path(scratch) / "tmp"),
-            "MPLBACKEND": "Agg",
-            "OMP_NUM_THREADS": "1",
-            "OPENBLAS_NUM_THREADS": "1",
-            "MKL_NUM_THREADS": "1",
-        }
+        env = child_environment(  # and the worker's PID to watch (lifetime.die_with_parent)
+            {
+                "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+                "HOME": scratch,
+                "TMPDIR": str(Path(scratch) / "tmp"),
+                "MPLBACKEND": "Agg",
+                "OMP_NUM_THREADS": "1",
+                "OPENBLAS_NUM_THREADS": "1",
+                "MKL_NUM_THREADS": "1",
+            }
+        )
         wall = _wall_limit(timeout, entries)
         boot = (
             "import os, sys; sys.path[:] = [p for p in sys.path if p not in ('', os.getcwd())];"
@@ -159,6 +162,9 @@ def _row(path, exercise, points, max_points, messages):
 
 def worker(spec_file):
     """In the worker process: run the kept code, check each function, print the results."""
+    from dimrig.lifetime import PARENT, die_with_parent
+
+    die_with_parent(os.environ.get(PARENT))  # in a session of its own: it would outlive a grader
     token = sys.stdin.readline().strip()
     private = os.fdopen(os.dup(1), "w")
     os.dup2(2, 1)  # whatever the submission prints goes to stderr

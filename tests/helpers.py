@@ -1,6 +1,7 @@
 """Small worlds and random inputs for the tests (the library has no toy world of its own)."""
 
 import os
+import time
 
 import numpy as np
 
@@ -72,3 +73,8 @@ def square(x, fail_if=None, error=False):
         raise KeyboardInterrupt
     CALLS.append(x)
     return np.full(3, x * x)
+
+
+def nap(seconds):
+    """A run that only takes time: for the tests of processes that must not outlive others."""
+    time.sleep(seconds)

@@ -157,7 +157,7 @@ def test_a_failing_run_does_not_stop_the_others(tmp_path):
     failing = sweeps.Run("tests.helpers:square", {"x": 7, "fail_if": str(marker), "error": True})
     runs = [failing] + _squares([2, 3])
     CALLS.clear()
-    with pytest.raises(sweeps.RunsFailed, match="1 of 3 runs failed.*'x': 7"):
+    with pytest.raises(sweeps.RunsFailed, match=r"1 of 3 runs failed.*'x': 7"):
         sweeps.compute(runs, cache=cache, log=None)
     assert CALLS == [2, 3]  # the runs after the failure went on, and were cached
     assert cache.get(runs[1]) is not None and cache.get(runs[2]) is not None

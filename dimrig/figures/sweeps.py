@@ -22,11 +22,13 @@ from functools import cache
 from importlib import metadata
 from pathlib import Path
 
+from ..lifetime import die_with_parent
+
 PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
 ROOT = Path(__file__).resolve().parents[1]  # the dimrig package
 # What does not change what a run computes, by its first part below ROOT: the figures
 # (drawing, the command line, this module), viewing, the exercises and grading, the teacher's
-# edition, the site and the chapters' switch.
+# edition, the site, the chapters' switch and the helpers' lifetime.
 NOT_COMPUTING = (
     "figures",
     "__main__.py",
@@ -37,6 +39,7 @@ NOT_COMPUTING = (
     "edition.py",
     "site.py",
     "notebook.py",
+    "lifetime.py",
 )
 # The process pool's start method, chosen rather than left to the platform: fork() in a
 # parent with threads may deadlock (Python 3.13 warns, 3.14 no longer defaults to it). Spawn:
@@ -173,7 +176,12 @@ def make_executor(spec="process", jobs=None):
     if spec == "serial" or (spec == "process" and jobs == 1):
         return SerialExecutor()
     if spec == "process":
-        return ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context(START))
+        return ProcessPoolExecutor(
+            max_workers=jobs,
+            mp_context=multiprocessing.get_context(START),
+            initializer=die_with_parent,  # killed with the pool's owner, even by SIGKILL
+            initargs=(os.getpid(),),
+        )
     if spec == "dask-local" or spec.startswith("dask://") or spec.startswith("tcp://"):
         try:
             from distributed import Client, LocalCluster

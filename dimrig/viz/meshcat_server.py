@@ -1,6 +1,6 @@
 """meshcat's server as dimrig runs it: on 127.0.0.1 only, with a viewer page that works
 behind a proxy. `python -m dimrig.viz.meshcat_server` prints meshcat's own `zmq_url=` and
-`web_url=` lines, and serves until it is killed.
+`web_url=` lines, and serves until it is killed or its parent ends (`lifetime`).
 
 meshcat 0.3.2's web server listens on every address (anyone on the reader's network could
 open the scene), and its page connects to the websocket at the root of its host, which fails
@@ -8,8 +8,12 @@ under a path such as jupyter-server-proxy's `/proxy/7000/`. Here the listening a
 loopback, and `/dimrig/` serves a page that finds the websocket beside itself.
 """
 
+import os
+
 import tornado.web
 from meshcat.servers import zmqserver
+
+from ..lifetime import PARENT, die_with_parent
 
 PAGE = """<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>dimrig: live view</title>
@@ -45,6 +49,8 @@ class ViewerPage(tornado.web.RequestHandler):
 
 
 def main():
+    # started in a session of its own: it would outlive its kernel
+    die_with_parent(os.environ.get(PARENT))
     listen = tornado.web.Application.listen
 
     def listen_on_loopback(self, port, address="", **kwargs):

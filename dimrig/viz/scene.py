@@ -18,6 +18,7 @@ import meshcat.geometry as g
 import meshcat.transformations as tf
 import numpy as np
 
+from ..lifetime import child_environment
 from .replay import GRIPPER, OBJECT, OBSTACLE, TABLE_COLOR, frame_camera
 
 
@@ -35,6 +36,7 @@ def _start_server():
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         start_new_session=True,  # an interrupted cell does not take the server down with it
+        env=child_environment(),  # but the kernel's end does (lifetime.die_with_parent)
     )
     for line in process.stdout:
         text = line.decode().strip()
