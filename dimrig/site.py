@@ -4,8 +4,11 @@ The chapters are copied, with the notes, the bibliography and the figures page, 
 source folder under `.cache/site/` with a table of contents and a configuration, and built
 there with Jupyter Book 1 (Sphinx and MyST-NB). Every chapter is executed in reading mode;
 MyST-NB's cache (`.cache/site/jupyter_cache`) keeps each chapter's outputs until its code
-changes, so a second build only renders. The page loads nothing from the network: MathJax
-comes from `sphinx-mathjax-offline`, the theme's fonts and scripts from the theme itself.
+changes, so a second build only renders. How long each chapter took to execute from a cold run
+cache is kept in `.cache/site/reading-times.json` and written into its page (not into the
+chapter: building the site leaves `book/` as it was). The page loads nothing from the
+network: MathJax comes from `sphinx-mathjax-offline`, the theme's fonts and scripts from the
+theme itself.
 """
 
 import argparse
@@ -86,14 +89,27 @@ def _figures_page(into):
     (folder / "index.md").write_text(text + "\n" + "\n".join(gallery))
 
 
-def stage(src, notebooks=None, book=BOOK, cache=None):
+def _write_if_changed(text, target):
+    if not target.exists() or target.read_text() != text:
+        target.write_text(text)
+
+
+def stage(src, notebooks=None, book=BOOK, cache=None, times=None):
     """Fill the folder `src` with the sources: the `notebooks` (the chapters by default), the
     book's introduction, notes and bibliography, the figures page, a table of contents and
-    the configuration. Files are copied only when they changed, so the cache stays warm."""
+    the configuration. Files are copied only when they changed, so the cache stays warm.
+    `times` ({notebook name: the line `reading_time` wrote}) go into the copies' first cells,
+    never into the chapters themselves (MyST-NB's cache reads the code cells only)."""
     src = Path(src)
     src.mkdir(parents=True, exist_ok=True)
     notebooks = chapters(book) if notebooks is None else [Path(p) for p in notebooks]
-    for path in [*notebooks, book / "notes.md", book / "bibliography.md"]:
+    for path in notebooks:
+        line = (times or {}).get(path.name)
+        if line is None:
+            _copy_if_changed(path, src / path.name)
+        else:
+            _write_if_changed(with_reading_time(path.read_text(), line), src / path.name)
+    for path in [book / "notes.md", book / "bibliography.md"]:
         _copy_if_changed(path, src / path.name)
     intro = (book / "README.md").read_text().replace("# The book", "# dimrig, the book", 1)
     intro = intro.replace("open them with `make book`", "here they are shown executed")
@@ -110,15 +126,15 @@ def stage(src, notebooks=None, book=BOOK, cache=None):
     return src
 
 
-def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print):
-    """Stage the sources in `work`/src, build them with Jupyter Book, copy the HTML to `out`.
-    Returns ({notebook name: seconds its execution took} for the notebooks this build
-    executed (the others came from MyST-NB's cache), and whether the run cache was cold
-    when the build began)."""
+def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print, times=None):
+    """Stage the sources in `work`/src (with the reading-time lines `times`), build them with
+    Jupyter Book, copy the HTML to `out`. Returns ({notebook name: seconds its execution
+    took} for the notebooks this build executed (the others came from MyST-NB's cache), and
+    whether the run cache was cold when the build began)."""
     work = Path(work)
     runs = ROOT / ".cache" / "runs"
     cold = not runs.exists() or not any(runs.iterdir())
-    src = stage(work / "src", notebooks)
+    src = stage(work / "src", notebooks, times=times)
     before = execution_times(work / "jupyter_cache")
     start = time.perf_counter()
     env = {**os.environ, "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
@@ -165,33 +181,52 @@ def external_loads(site):
 
 
 READING_TIME = "*Reading mode:"
+TIMES = "reading-times.json"  # in the build's work folder: {notebook name: its line}
 
 
-def stamp_reading_times(times, cold, book=BOOK, today=None):
-    """Write into each chapter's first cell how long it took to execute in reading mode, as
-    `times` ({notebook name: seconds}) measured it; `cold` says whether the run cache
-    (`.cache/runs`) was empty when the build began. Chapters not in `times` are left alone."""
+def reading_time(seconds, cold, today=None):
+    """The line a chapter's page gets: how long the chapter took to execute in reading mode,
+    and whether the run cache (`.cache/runs`) was empty when the build began."""
     import datetime
 
     today = today or datetime.date.today().isoformat()
-    for path in chapters(book):
-        seconds = times.get(path.name)
-        if seconds is None:
-            continue
-        notebook = json.loads(path.read_text())
-        cell = notebook["cells"][0]
-        lines = [x for x in "".join(cell["source"]).split("\n") if not x.startswith(READING_TIME)]
-        while lines and not lines[-1].strip():
-            lines.pop()
-        cache = "from a cold cache" if cold else "with the runs of `make figures` cached"
-        minutes = f"{seconds / 60:.0f} min" if seconds >= 90 else f"{seconds:.0f} s"
-        lines += [
-            "",
-            f"{READING_TIME} about {minutes} to run {cache} on {os.cpu_count()} cores "
-            f"(measured by `make site`, {today}).*",
-        ]
-        cell["source"] = [x + "\n" for x in lines[:-1]] + lines[-1:]
-        path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n")
+    cache = "from a cold cache" if cold else "with the runs of `make figures` cached"
+    minutes = f"{seconds / 60:.0f} min" if seconds >= 90 else f"{seconds:.0f} s"
+    return (
+        f"{READING_TIME} about {minutes} to run {cache} on {os.cpu_count()} cores "
+        f"(measured by `make site`, {today}).*"
+    )
+
+
+def with_reading_time(text, line):
+    """The notebook `text` (JSON) with `line` at the end of its first cell, replacing any
+    reading-time line there."""
+    notebook = json.loads(text)
+    cell = notebook["cells"][0]
+    lines = [x for x in "".join(cell["source"]).split("\n") if not x.startswith(READING_TIME)]
+    while lines and not lines[-1].strip():
+        lines.pop()
+    lines += ["", line]
+    cell["source"] = [x + "\n" for x in lines[:-1]] + lines[-1:]
+    return json.dumps(notebook, indent=1, ensure_ascii=False) + "\n"
+
+
+def recorded_times(work):
+    """The reading-time lines kept from earlier builds in `work`."""
+    path = Path(work) / TIMES
+    return json.loads(path.read_text()) if path.exists() else {}
+
+
+def record_times(work, times, cold, today=None):
+    """Keep the lines of the chapters this build executed from a cold cache (a warm build's
+    times say little about a reader's first run, so they replace nothing); returns all the
+    lines kept."""
+    kept = recorded_times(work)
+    if cold:
+        kept.update({name: reading_time(s, cold, today) for name, s in times.items()})
+        Path(work).mkdir(parents=True, exist_ok=True)
+        (Path(work) / TIMES).write_text(json.dumps(kept, indent=1, sort_keys=True) + "\n")
+    return kept
 
 
 def execution_times(cache):
@@ -209,13 +244,16 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m dimrig site", description=__doc__)
     parser.add_argument("out", nargs="?", default="site", help="where the HTML goes (site)")
     args = parser.parse_args(argv)
-    times, cold = build(args.out)
+    work = ROOT / ".cache" / "site"
+    before = recorded_times(work)
+    times, cold = build(args.out, work, times=before)
     for name, seconds in times.items():
         print(f"{name}: executed in {seconds:.0f} s")
-    if cold:  # the chapters' first cells give the time from a cold cache, nothing else
-        stamp_reading_times(times, cold)
-    elif times:
+    if not cold and times:
         print("the run cache was not empty: the chapters' reading times are left as they were")
+    kept = record_times(work, times, cold)
+    if kept != before:  # the pages say the times just measured: render again (from the cache)
+        build(args.out, work, times=kept)
     return 0
 
 

@@ -67,7 +67,7 @@ def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
 def test_paper_scale_figures_are_made_only_when_asked():
     from dimrig.figures.cli import _parse
 
-    scaled = ["fig5-paper-scale", "fig7-paper-scale"]
+    scaled = ["fig5-paper-scale", "fig7-paper-scale", "fig5-clamp-paper-scale"]
     assert _parse(["--paper-scale"])[1].only == scaled
     assert not set(scaled) & set(_parse([])[1].only)
     assert _parse(["--paper-scale", "--only", "fig7"])[1].only == ["fig7-paper-scale"]
@@ -78,8 +78,10 @@ def test_paper_scale_runs_are_the_paper_s_cloth_and_share_fig5_with_fig7():
     from dimrig.figures.cloth import fig5_paper_runs, fig7_paper_runs
 
     runs = fig7_paper_runs(False)
-    assert len(runs) == 6  # three noise levels, two seeds
+    assert len(runs) == 10  # two noise levels, five seeds
     assert all(run.kwargs["n"] == 45 and run.kwargs["covered"] == 0.01 for run in runs)
+    # on until converged, up to 2000 iterations
+    assert all(run.kwargs["converge"] and run.kwargs["iterations"] == 2000 for run in runs)
     assert all(run.kwargs[key] == value for run in runs for key, value in PAPER_SCALE.items())
     noise_free = {run.key() for run in runs if run.kwargs["noise"] == 0.0}
     assert {run.key() for run in fig5_paper_runs(False)} == noise_free  # computed once

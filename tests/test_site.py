@@ -106,14 +106,29 @@ def test_a_browser_offline_finds_math_a_plot_and_a_replay(built, tmp_path):
     assert re.search(r"<iframe[^>]+srcdoc=\"[^\"]*meshcat", dom, re.S)  # the replay, inline
 
 
-def test_the_reading_time_goes_into_each_chapters_first_cell(tmp_path):
+def test_the_reading_time_goes_into_the_page_and_the_chapter_is_left_alone(tmp_path):
     book = tmp_path / "book"
     book.mkdir()
     chapter = book / "00-a-test.ipynb"
     chapter.write_text(json.dumps(CHAPTER))
-    site.stamp_reading_times({"00-a-test.ipynb": 312.0}, True, book=book, today="2026-12-14")
-    site.stamp_reading_times({"00-a-test.ipynb": 45.2}, False, book=book, today="2026-12-15")
-    first = "".join(json.loads(chapter.read_text())["cells"][0]["source"])
-    assert first.count("*Reading mode:") == 1  # replaced, not added again
-    assert "about 45 s to run with the runs of `make figures` cached" in first
+    (book / "notes.md").write_text("# Notes")
+    (book / "bibliography.md").write_text("# Bibliography")
+    (book / "README.md").write_text("# The book")
+    source = chapter.read_bytes()
+    work = tmp_path / "work"
+    kept = site.record_times(work, {"00-a-test.ipynb": 312.0}, True, today="2026-12-14")
+    assert site.record_times(work, {"00-a-test.ipynb": 45.2}, False) == kept  # warm: not kept
+    src = site.stage(work / "src", [chapter], book=book, times=site.recorded_times(work))
+    first = "".join(json.loads((src / chapter.name).read_text())["cells"][0]["source"])
+    assert first.count("*Reading mode:") == 1
+    assert "about 5 min to run from a cold cache" in first and "2026-12-14" in first
     assert first.startswith("# Chapter 0 · A test\n\n$$w = e^{-k d}$$")
+    assert chapter.read_bytes() == source  # the chapter itself is as it was
+    again = site.with_reading_time((src / chapter.name).read_text(), "*Reading mode: later.*")
+    assert "".join(json.loads(again)["cells"][0]["source"]).count("*Reading mode:") == 1
+
+
+def test_the_chapters_carry_no_machine_s_reading_time():
+    for chapter in site.chapters():
+        first = "".join(json.loads(chapter.read_text())["cells"][0]["source"])
+        assert site.READING_TIME not in first, chapter.name
