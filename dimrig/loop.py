@@ -13,13 +13,18 @@ TORN = 1.0
 
 @dataclass(frozen=True)
 class Converged:
-    """The stop rule of a run to convergence: coverage has stopped improving when the best
-    coverage of the last `window` iterations is less than `gain` (a fraction of the targets)
-    above the best before them. One rule for the whole book: `run(..., stop=Converged())` ends
-    a run there, and `at` tells where a finished run would have stopped.
+    """The stop rule of a run to convergence: coverage has stopped improving when it has
+    improved (risen `gain` above where it started, a fraction of the targets) and the best
+    coverage of the last `window` iterations is less than `gain` above the best before them.
+    Until it has risen so, the run goes on: a cloth is often dragged first, covering less,
+    before it spreads. One rule for the whole book: `run(..., stop=Converged())` ends a run
+    there, and `at` tells where a finished run would have stopped.
 
-    >>> Converged(window=2, gain=0.01).at([0.1, 0.5, 0.8, 0.805, 0.809, 0.9])  # 0.809 - 0.8
+    >>> rule = Converged(window=2, gain=0.01)
+    >>> rule.at([0.1, 0.5, 0.8, 0.805, 0.809, 0.9])  # 0.809 is less than 0.81
     5
+    >>> rule.at([0.5, 0.3, 0.2, 0.2, 0.2, 0.4, 0.6, 0.6, 0.6])  # not before it passes 0.51
+    9
     """
 
     window: int = 100
@@ -33,13 +38,15 @@ class Converged:
         """Whether a run whose coverage so far is `coverage` (one value an iteration) stops."""
         if len(coverage) <= self.window:
             return False
-        recent = max(coverage[-self.window :])
-        return bool(recent - max(coverage[: -self.window]) < self.gain)
+        before = max(coverage[: -self.window])
+        if before < coverage[0] + self.gain:  # it has not improved on its start yet
+            return False
+        return bool(max(coverage[-self.window :]) - before < self.gain)
 
     def at(self, coverage):
         """The number of iterations after which the rule stops a run with this coverage
         curve, or None if it never does."""
-        coverage = _checks.finite_array(coverage, "coverage")
+        coverage = _checks.finite_array(coverage, "coverage").tolist()
         for t in range(self.window + 1, len(coverage) + 1):
             if self.done(coverage[:t]):
                 return t

@@ -156,25 +156,34 @@ def test_converged_stops_when_the_best_coverage_stops_rising():
         dimrig.loop.Converged(window=0)
 
 
-def test_run_with_a_stop_rule_ends_when_coverage_stops_improving():
-    world, _, controller = _rigid_setup()
-    # targets the rigid object covers at once: coverage is constant, so the rule stops it at
-    # the first iteration past its window
-    task = Coverage(world.sense_points().copy(), covered=0.01)
+def test_run_with_a_stop_rule_ends_where_the_rule_says():
+    """The run with the rule is the run without it, cut where `Converged.at` says."""
+
+    def covering():
+        world, matching, controller = _rigid_setup()
+        # the goal's points as targets, covered within 20 cm: coverage rises in steps of 0.1
+        return world, Coverage(matching.targets(world.sense_points()), covered=0.2), controller
+
+    rule = dimrig.Converged(window=10, gain=0.01)
+    full = dimrig.run(*covering(), iterations=150)
+    stops = rule.at(full.coverage)
+    assert stops is not None and stops < 150
     calls = []
     history = dimrig.run(
-        world,
-        task,
-        controller,
-        iterations=50,
-        stop=dimrig.loop.Converged(window=5, gain=0.01),
+        *covering(),
+        iterations=150,
+        stop=rule,
         progress=lambda done, total: calls.append((done, total)),
     )
-    assert len(history) == 6
-    assert calls[-1] == (6, 6)  # a bar told the run is complete, not at 6 of 50
+    assert len(history) == stops
+    np.testing.assert_array_equal(history.errors, full.errors[:stops])
+    assert max(history.coverage[-10:]) - max(history.coverage[:-10]) < 0.01
+    assert calls[-1] == (stops, stops)  # a bar told the run is complete, not stops of 150
+    world, matching, controller = _rigid_setup()
     with pytest.raises(ValueError, match="coverage"):
-        world, matching, controller = _rigid_setup()
-        dimrig.run(world, matching, controller, 5, stop=dimrig.loop.Converged())
+        dimrig.run(world, matching, controller, 5, stop=rule)
+    # never better than its start: the rule never stops it
+    assert rule.at([0.5, 0.4, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3]) is None
 
 
 def test_history_torn_lists_the_iterations_past_twice_the_natural_distance():

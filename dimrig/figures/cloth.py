@@ -46,7 +46,8 @@ def convergence(results):
     where each run to convergence stopped, or whether fixed-length runs had converged."""
     rule = Converged()
     said = (
-        f"converged meaning the best coverage of the last {rule.window} iterations less than "
+        f"converged meaning that, once it has gained {100 * rule.gain:.0f} point on its start, "
+        f"the best coverage of the last {rule.window} iterations is less than "
         f"{100 * rule.gain:.0f} point above the best before them"
     )
     ends = [rule.at(h.coverage) for h in results]
