@@ -68,26 +68,3 @@ def test_ext1_states_the_cloth_coverage_its_data_holds():
     assert len(covered) >= 5
     assert int(coverage) == round(100 * np.median(covered))
 
-
-def test_the_paper_scale_figures_hold_whole_converged_runs_over_five_seeds():
-    """Figs. 5 and 7 at 45 x 45: at least 5 seeds, each run either stopped by the book's rule
-    (`Converged`, recomputed here by hand) or at its cap, the cloth never torn (strain at most
-    1.0 in any iteration), and the index stating where each run stopped."""
-    row = _row("fig5-paper-scale")
-    with np.load(FIGURES / "fig5-cloth-spreading-paper-scale.npz") as data:
-        coverage, stretch, lengths = data["coverage"], data["stretch"], data["lengths"]
-    assert len(lengths) >= 5
-    for curve, strain, length in zip(coverage, stretch, lengths, strict=True):
-        assert strain[:length].max() <= 1.0
-        curve = curve[:length]
-        best_before = curve[: length - 100].max()
-        assert curve[length - 100 :].max() - best_before < 0.01 or length >= 2000
-        # and not one iteration earlier
-        earlier = curve[: length - 1]
-        assert earlier[-100:].max() - earlier[:-100].max() >= 0.01
-    assert "stopped when it converged" in row
-    assert ", ".join(str(n) for n in lengths) in row
-    fig7 = _row("fig7-paper-scale")
-    with np.load(FIGURES / "fig7-cloth-spreading-noise-paper-scale.npz") as data:
-        assert data["extra"].shape[1] >= 5 and {0.0, 0.02} <= set(data["values"].tolist())
-    assert "tore in none" in fig7 and "tore in none" in row

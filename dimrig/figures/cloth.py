@@ -22,6 +22,7 @@ from .runs import (
 )
 
 fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
+COVERS = 0.85  # a cloth covers the table, as the paper's did, when 85 % of its targets are
 PAPER_STEM = (
     "-paper-scale"  # the files of the --paper-scale figures: fig5-cloth-spreading-paper-scale.png
 )
@@ -101,6 +102,18 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
         stretch=held([h.stretch for h in results]),
         lengths=np.array([len(h) for h in results]),  # the rows are held past each length
         commands=history.commands,
+        # each run's first and last cloth, and each gripper's translation a step (m), for the
+        # chapter's look at where and why the cloth stops covering
+        first_points=np.stack([h.points[0] for h in results]),
+        final_points=np.stack([h.points[-1] for h in results]),
+        final_grippers=np.stack([h.gripper_poses[-1, :, :3, 3] for h in results]),
+        translation=np.stack(
+            [
+                held(np.linalg.norm(h.commands[:, g, :3], axis=1) for h in results)
+                for g in range(history.commands.shape[1])
+            ],
+            axis=-1,
+        ),
     )
     replay = save_replay(
         out / f"fig5-cloth-spreading{stem}-replay.html",
@@ -136,10 +149,12 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
         f"{median_range(typical, 0, 100)} %, above 100 % in {median_range(torn, 0)} iterations "
         f"(its peak {median_range(strain, 0, 100)} %); {convergence(results)}"
     )
+    covers = sum(c >= COVERS for c in end)
     differs = (
         f"the paper's cloth covered the table at low noise; ours, {n} x {n} nodes at the "
         f"paper's k = 14 /m and no noise, covers {median_range(end, 0, 100)} % of it within "
-        f"{100 * covered:.0f} cm; of the targets left uncovered, "
+        f"{100 * covered:.0f} cm, so it covers the table ({100 * COVERS:.0f} % of its targets "
+        f"or more) in {covers} of {len(end)} seeds; of the targets left uncovered, "
         f"{median_range(far, 0, 100)} % lie in the table's far quarter (y > {TABLE_HALF / 2} m)"
         + (", where both grippers end in every seed" if grippers_far else "")
     )
@@ -201,9 +216,11 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
     medians = [np.median(coverage[s][:, -1]) for s in sigmas]
     falling = bool(np.all(np.diff(medians) <= 0))
     n = round(np.sqrt(results[0].points.shape[1]))
+    higher = "" if diverged[high] else ", so ours first diverges, if at all, above the noise run"
     differs = (
         f"the paper's cloth diverged at high noise; ours, {n} x {n} nodes, diverged (ended with "
-        f"rho above its start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm; "
+        f"rho above its start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm"
+        f"{higher}; "
         f"the median "
         f"final coverage {'falls' if falling else 'does not fall steadily'} with noise, from "
         f"{median_range(coverage[sigmas[0]][:, -1], 0)} % without it to "
@@ -264,8 +281,13 @@ def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
         # per gripper and step, over the whole run: mm translated, mrad turned
         moved = [1000 * np.linalg.norm(h.commands[:, :, :3], axis=2).mean() for h in histories]
         turned = [1000 * np.linalg.norm(h.commands[:, :, 3:], axis=2).mean() for h in histories]
+        median = np.median(coverage[length], axis=0)
+        reach = np.flatnonzero(median >= 100 * COVERS)
         said.append(
-            f"a radian counted as {100 * length:g} cm: coverage at the end "
+            f"a radian counted as {100 * length:g} cm: the median coverage reaches "
+            f"{100 * COVERS:.0f} % "
+            + (f"at iteration {reach[0]}" if len(reach) else "never")
+            + f", coverage at the end "
             f"{median_range(coverage[length][:, -1], 0)} %, each gripper translating "
             f"{median_range(moved, 2)} mm and turning {median_range(turned, 2)} mrad a step"
         )
