@@ -161,3 +161,13 @@ def test_a_failing_run_does_not_stop_the_others(tmp_path):
         sweeps.compute(runs, cache=cache, log=None)
     assert CALLS == [2, 3]  # the runs after the failure went on, and were cached
     assert cache.get(runs[1]) is not None and cache.get(runs[2]) is not None
+
+
+def test_cached_says_whether_a_chapter_can_read_every_run(tmp_path):
+    cache = sweeps.Cache(tmp_path)
+    runs = _squares([2, 3])
+    assert not sweeps.cached(runs, cache)
+    sweeps.compute(runs[:1], cache=cache, log=None)
+    assert not sweeps.cached(runs, cache) and sweeps.cached(runs[:1], cache)
+    sweeps.compute(runs, cache=cache, log=None)
+    assert sweeps.cached(runs, cache)

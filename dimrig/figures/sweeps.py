@@ -351,6 +351,13 @@ def _bar(total, label):
 PROJECT_CACHE = ROOT.parent / ".cache" / "runs"  # where `make figures` keeps its runs, by default
 
 
+def cached(runs, cache=None):
+    """Whether every run of `runs` has a result in `cache` (default: the project's,
+    `.cache/runs`, which `make figures` fills): a chapter then reads them in seconds."""
+    cache = Cache(PROJECT_CACHE) if cache is None else cache
+    return all(cache.has(run) for run in runs)
+
+
 def for_chapter(runs, progress, short_iterations):
     """The results of `runs` (the figures' own Runs) as a chapter needs them. When a person
     reads, from the cache that `make figures` and `make site` fill (`.cache/runs` in the
