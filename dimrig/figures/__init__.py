@@ -24,10 +24,12 @@ from .cloth import (
     draw_fig5_paper,
     draw_fig7,
     draw_fig7_paper,
+    draw_lambda_paper,
     fig5_paper_runs,
     fig5_runs,
     fig7_paper_runs,
     fig7_runs,
+    lambda_paper_runs,
 )
 from .jacobians import draw_ext3, model_runs
 from .planar import draw_fig1, fig1_runs
@@ -148,6 +150,15 @@ FIGURES = [
         "(chapter 7)",
         clamp_paper_runs,
         draw_clamp_paper,
+        paper_scale=True,
+    ),
+    Figure(
+        "fig5-lambda-paper-scale",
+        "(not in the paper's figures) Why the 45 x 45 cloth stops short: Algorithm 1 as in the "
+        "paper, and loosened",
+        "experiments.cloth_spreading(**PAPER_SCALE, lam=...), `--paper-scale` (chapter 7)",
+        lambda_paper_runs,
+        draw_lambda_paper,
         paper_scale=True,
     ),
     Figure(

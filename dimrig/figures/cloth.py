@@ -7,6 +7,7 @@ from functools import partial
 import numpy as np
 
 from ..experiments.cloth import COVERED, PAPER_SCALE
+from ..experiments.cloth import LAM as LAM_DEFAULT
 from ..loop import Converged
 from ..scenes import BULLET_UNIT, TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
 from .output import bands, median_range, save
@@ -106,7 +107,14 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
         # chapter's look at where and why the cloth stops covering
         first_points=np.stack([h.points[0] for h in results]),
         final_points=np.stack([h.points[-1] for h in results]),
-        final_grippers=np.stack([h.gripper_poses[-1, :, :3, 3] for h in results]),
+        final_poses=np.stack([h.gripper_poses[-1] for h in results]),
+        gripper_positions=np.stack(
+            [
+                np.stack([held(h.gripper_poses[:, g, k, 3] for h in results) for k in range(3)], -1)
+                for g in range(history.gripper_poses.shape[1])
+            ],
+            axis=2,
+        ),  # (runs, T, G, 3), held
         translation=np.stack(
             [
                 held(np.linalg.norm(h.commands[:, g, :3], axis=1) for h in results)
@@ -305,3 +313,107 @@ def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
 
 
 draw_clamp_paper = partial(draw_clamp, stem=PAPER_STEM, seeds=CLAMP_PAPER_SEEDS)
+
+
+# -- why the paper-scale cloth stops short (chapter 7) ----------------------------------------
+
+LOOSE_LAMBDA = 0.05  # metres: ten times the paper's lambda, so that Algorithm 1 corrects ~nothing
+
+
+def command_parts(points, gripper_poses, lam=LAM_DEFAULT, covered=PAPER_SCALE["covered"]):
+    """(from the task, from Algorithm 1): the spreading controller's twists (G, 6) at one
+    state of a run, from the task's desired displacement alone and from the stretching
+    correction alone, before avoidance and the clamp (Eq. 10 is linear in the two). Their
+    sum is what Eq. 10 asks for; opposite and equal, they leave the grippers still."""
+    from .. import Controller, geodesic_distances
+    from ..experiments.cloth import CLOTH_SIZE, corner_patch
+    from ..scenes import flat_grid
+    from ..solve import apply_pseudo_inverse
+    from ..tasks import Coverage
+
+    n = round(np.sqrt(len(points)))
+    grasped = [corner_patch(n, corner) for corner in (n * (n - 1), n * n - 1)]
+    controller = Controller(
+        geodesic_distances(flat_grid(n, CLOTH_SIZE)),
+        grasped,
+        k=14.0,
+        lam=lam,
+        beta=0.0,
+        alpha=1.0,
+        rotation_scale=50.0,
+    )
+    task = Coverage(table_targets(), covered=covered)
+    desired = task.desired(points, task.targets(points))
+    correction = controller.stretch_limits.correction(points)
+    J = controller.jacobian(points, gripper_poses)
+    return tuple(
+        apply_pseudo_inverse(J, np.asarray(wanted, dtype=float).ravel()).reshape(-1, 6)
+        for wanted in (desired, correction)
+    )
+
+
+def stall(history, lam=LAM_DEFAULT, covered=PAPER_SCALE["covered"], last=100):
+    """How a run's grippers end: per gripper, the net distance moved over the `last`
+    iterations and the length of the path (metres), and, at the last state, the cosine
+    between the twists the task (targets covered within `covered`) and Algorithm 1 ask for
+    (-1: they cancel)."""
+    positions = history.gripper_poses[-last:, :, :3, 3]
+    net = np.linalg.norm(positions[-1] - positions[0], axis=1)
+    path = np.linalg.norm(np.diff(positions, axis=0), axis=2).sum(axis=0)
+    from_task, from_correction = command_parts(
+        history.points[-1], history.gripper_poses[-1], lam, covered
+    )
+    a, b = from_task.ravel(), from_correction.ravel()
+    cosine = float(a @ b / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-300))
+    return net, path, cosine
+
+
+def lambda_paper_runs(quick):
+    """The first seed at the paper's scale with the paper's lambda and with `LOOSE_LAMBDA`."""
+    seed = PAPER_SEEDS[quick][0]
+    return [paper_scale_run(quick, seed=seed), paper_scale_run(quick, seed=seed, lam=LOOSE_LAMBDA)]
+
+
+def draw_lambda_paper(out, quick, results):
+    """Coverage against iteration with lambda 5 mm (the paper's) and `LOOSE_LAMBDA`, and how
+    each run's grippers end (`stall`)."""
+    import matplotlib.pyplot as plt
+
+    lams = (LAM_DEFAULT, LOOSE_LAMBDA)
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    said = []
+    for lam, history in zip(lams, results, strict=True):
+        ax.plot(100 * history.coverage, label=f"lambda = {1000 * lam:g} mm")
+        net, path, cosine = stall(history, lam)
+        said.append(
+            f"lambda {1000 * lam:g} mm: stopped after {len(history)} iterations covering "
+            f"{100 * history.coverage[-1]:.0f} %, the grippers at y = "
+            + " and ".join(f"{y:.2f}" for y in history.gripper_poses[-1, :, 1, 3])
+            + " m, over the last 100 iterations moving "
+            + " and ".join(f"{1000 * p:.0f}" for p in path)
+            + " mm to get "
+            + " and ".join(f"{1000 * d:.1f}" for d in net)
+            + f" mm away; at the end the task's and Algorithm 1's twists at cosine {cosine:.2f}"
+        )
+    ax.set(xlabel="iteration", ylabel="table covered (%)")
+    ax.set_title(
+        f"45 x 45, seed {PAPER_SEEDS[quick][0]}: Algorithm 1 as in the paper, and loosened"
+    )
+    ax.legend()
+    fig.tight_layout()
+    png = save(fig, out / "fig5-lambda-paper-scale.png")
+    data = out / "fig5-lambda-paper-scale.npz"
+    np.savez_compressed(
+        data,
+        lams=np.array(lams),
+        coverage=held([h.coverage for h in results]),
+        lengths=np.array([len(h) for h in results]),
+    )
+    shows = "; ".join(said)
+    gained = 100 * (results[1].coverage[-1] - results[0].coverage[-1])
+    differs = (
+        f"not in the paper: with Algorithm 1 all but off (lambda {1000 * LOOSE_LAMBDA:g} mm) the "
+        f"45 x 45 cloth ends covering {gained:+.0f} points of the table against the paper's "
+        f"lambda, one seed"
+    )
+    return [png, data], shows, differs
