@@ -123,3 +123,24 @@ def test_the_viewer_is_reachable_through_the_jupyter_server(view, jupyter):
         return message
 
     assert isinstance(asyncio.run(scene_over_the_websocket()), bytes)  # the scene's commands
+
+
+def test_the_view_follows_the_object_and_tells_the_grippers_apart():
+    from dimrig.viz.replay import in_view
+
+    cloth = np.c_[np.random.default_rng(0).uniform(-0.25, 0.25, (30, 2)), np.full(30, 0.8)]
+    colors = ["0.5", "0.5", "tab:blue", "tab:blue"]
+    legend = "grey: your grippers 0 and 1; blue: the robot's 2 and 3"
+    with MeshcatView(30, 4, points=cloth, gripper_colors=colors, legend=legend) as view:
+        first = dict(view.camera)
+        assert in_view(cloth, view.camera, margin=0.1)
+        view.update(cloth, np.tile(np.eye(4), (4, 1, 1)))
+        assert view.camera == first  # still in the middle of the view: no refit
+        fallen = cloth - [0.0, 0.0, 0.7]  # the cloth drops 70 cm
+        assert not in_view(fallen, view.camera)
+        view.update(fallen, np.tile(np.eye(4), (4, 1, 1)))
+        assert view.camera != first and in_view(fallen, view.camera, margin=0.1)
+        shown = view.show(via="direct")
+        assert "grey: your grippers" in shown.children[0].value and "x red" in shown.children[0].value
+    with pytest.raises(ValueError, match="gripper_colors"):
+        MeshcatView(30, 4, points=cloth, gripper_colors=colors[:3])

@@ -28,16 +28,31 @@ PAGE = """<!DOCTYPE html>
   viewer.connect(scheme + location.host + base + location.search);
   // the camera framed by MeshcatView, as #camera=eye x,y,z,target x,y,z,fov in the world frame;
   // meshcat's camera lives in a y-up frame, where world (x, y, z) is (x, z, -y)
-  var framed = /camera=([^&]*)/.exec(location.hash);
-  if (framed) {
-    var v = framed[1].split(",").map(Number);
-    viewer.camera.fov = v[6];
-    viewer.camera.position.set(v[0], v[2], -v[1]);
-    viewer.controls.target.set(v[3], v[5], -v[4]);
+  function look(eye, at) {
+    viewer.camera.position.set(eye[0], eye[2], -eye[1]);
+    viewer.controls.target.set(at[0], at[2], -at[1]);
     viewer.camera.updateProjectionMatrix();
     viewer.controls.update();
     viewer.set_dirty();
   }
+  var framed = /camera=([^&]*)/.exec(location.hash);
+  if (framed) {
+    var v = framed[1].split(",").map(Number);
+    viewer.camera.fov = v[6];
+    look(v.slice(0, 3), v.slice(3, 6));
+  }
+  // MeshcatView.refit moves two empty nodes, /meshcat/dimrig_camera/eye and /target, to where the
+  // camera should be: follow them when they move (the reader's own turning stays till then)
+  var last = "";
+  setInterval(function () {
+    var eye = viewer.scene_tree.find(["meshcat", "dimrig_camera", "eye"]).object.matrix.elements;
+    var at = viewer.scene_tree.find(["meshcat", "dimrig_camera", "target"]).object.matrix.elements;
+    var now = [eye[12], eye[13], eye[14], at[12], at[13], at[14]];
+    if (now.join() !== last && now.some(function (x) { return x !== 0; })) {
+      last = now.join();
+      look(now.slice(0, 3), now.slice(3, 6));
+    }
+  }, 300);
 </script></body></html>
 """
 

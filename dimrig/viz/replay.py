@@ -54,10 +54,12 @@ def grid_faces(n):
     return np.concatenate([lower, upper])
 
 
-def frame_camera(points, *, cylinders=(), boxes=(), azimuth=-60.0, elevation=30.0, fov=40.0):
+def frame_camera(
+    points, *, cylinders=(), boxes=(), azimuth=-60.0, elevation=30.0, fov=40.0, room=1.05
+):
     """A camera (position, target, fov in degrees) that looks at the box around `points`
     (any (..., 3) array) and the obstacles from the given direction, as close as it can while
-    keeping that box's corners within the view (a 4:3 frame)."""
+    keeping that box's corners within the view (a 4:3 frame), then `room` times as far."""
     corners = [np.asarray(points, dtype=float).reshape(-1, 3)]
     for x, y, radius, height in cylinders:
         corners.append([[x - radius, y - radius, 0.0], [x + radius, y + radius, height]])
@@ -86,7 +88,38 @@ def frame_camera(points, *, cylinders=(), boxes=(), azimuth=-60.0, elevation=30.
         np.max(np.abs(vertical) / half_height + depth),
     )
     return dict(
-        position=(target + 1.05 * distance * back).tolist(), target=target.tolist(), fov=fov
+        position=(target + room * distance * back).tolist(), target=target.tolist(), fov=fov
+    )
+
+
+def _camera_frame(camera):
+    """(eye, right, up, back, half width, half height): the view of a `frame_camera` camera."""
+    eye, target = np.asarray(camera["position"]), np.asarray(camera["target"])
+    back = (eye - target) / np.linalg.norm(eye - target)
+    right = np.cross([0.0, 0.0, 1.0], back)
+    right /= np.linalg.norm(right)
+    half_height = np.tan(np.radians(camera["fov"]) / 2)
+    return eye, right, np.cross(back, right), back, half_height * 4 / 3, half_height
+
+
+def in_view(points, camera, margin=0.0):
+    """Whether every point of `points` (any (..., 3) array) is in front of a `frame_camera`
+    camera and inside its 4:3 view, `margin` (a fraction of the view's half-size) in from its
+    edges.
+
+    >>> camera = frame_camera([[0, 0, 0], [1, 1, 1]])
+    >>> in_view([[0.5, 0.5, 0.5]], camera, margin=0.5), in_view([[9.0, 0, 0]], camera)
+    (True, False)
+    """
+    eye, right, up, back, half_width, half_height = _camera_frame(camera)
+    relative = np.asarray(points, dtype=float).reshape(-1, 3) - eye
+    depth = -(relative @ back)  # distance in front of the eye
+    if np.any(depth <= 0):
+        return False
+    inside = 1.0 - margin
+    return bool(
+        np.all(np.abs(relative @ right) <= inside * half_width * depth)
+        and np.all(np.abs(relative @ up) <= inside * half_height * depth)
     )
 
 

@@ -5,6 +5,7 @@ replays (`dimrig.viz.replay`), which need no server.
 """
 
 import contextlib
+import html
 import importlib.util
 import io
 import os
@@ -13,13 +14,17 @@ import sys
 import time
 import types
 
+import matplotlib.colors
 import meshcat
 import meshcat.geometry as g
 import meshcat.transformations as tf
 import numpy as np
 
 from ..lifetime import child_environment
-from .replay import GRIPPER, OBJECT, OBSTACLE, TABLE_COLOR, frame_camera
+from .replay import GRIPPER, OBJECT, OBSTACLE, TABLE_COLOR, frame_camera, in_view
+
+MARGIN = 0.1  # the view is framed anew when a point comes within a tenth of its edge
+ROOM = 1.4  # and then framed from 1.4 times as far as tight, so that it is not framed at once
 
 
 def _target_colors(targets, points):
@@ -75,6 +80,8 @@ class MeshcatView:
         points=None,
         grid=None,
         name="live view",
+        gripper_colors=None,
+        legend=None,
     ):
         if name in _OPEN_VIEWS:
             _OPEN_VIEWS[name].close()
@@ -84,7 +91,9 @@ class MeshcatView:
         try:
             with contextlib.redirect_stdout(io.StringIO()):  # its "You can open the visualizer"
                 self.vis = meshcat.Visualizer(zmq_url=zmq_url)
-            self._build(n_points, n_grippers, cylinders, table, targets, point_radius)
+            self._build(
+                n_points, n_grippers, cylinders, table, targets, point_radius, gripper_colors
+            )
             for k, (center, size) in enumerate(boxes):  # such as a table top at its height
                 node = self.vis["obstacles"][f"box{k}"]
                 node.set_object(g.Box(list(size)), g.MeshLambertMaterial(color=TABLE_COLOR))
@@ -96,22 +105,34 @@ class MeshcatView:
         if targets is not None:
             framed.append(np.asarray(targets, dtype=float).reshape(-1, 3))
         self.camera = None
+        self._framing = dict(cylinders=list(cylinders), boxes=list(boxes), room=ROOM)
         if any(len(f) for f in framed) or cylinders or boxes:
-            self.camera = frame_camera(np.concatenate(framed), cylinders=cylinders, boxes=boxes)
-        self.scene = dict(cylinders=list(cylinders), grid=grid, targets=self.targets)
+            self.camera = frame_camera(np.concatenate(framed), **self._framing)
+        self.scene = dict(
+            cylinders=list(cylinders),
+            grid=grid,
+            targets=self.targets,
+            gripper_colors=gripper_colors,
+        )
+        self.legend = legend
         self.picture = None
 
-    def _build(self, n_points, n_grippers, cylinders, table, targets, point_radius):
+    def _build(self, n_points, n_grippers, cylinders, table, targets, point_radius, colors):
         self.n_points, self.n_grippers = int(n_points), int(n_grippers)
         self.vis.delete()
-        self.vis["/Axes"].set_property("visible", False)
+        # meshcat's axes at the origin: x red, y green, z blue (the legend says so)
+        self.vis["/Axes"].set_property("visible", True)
         for i in range(self.n_points):
             self.vis["object"][str(i)].set_object(
                 g.Sphere(point_radius), g.MeshLambertMaterial(color=OBJECT)
             )
-        for k in range(self.n_grippers):
+        colors = [None] * self.n_grippers if colors is None else list(colors)
+        if len(colors) != self.n_grippers:
+            raise ValueError(f"gripper_colors must name {self.n_grippers} colours, got {colors}")
+        for k, color in enumerate(colors):
+            rgb = GRIPPER if color is None else int(matplotlib.colors.to_hex(color)[1:], 16)
             self.vis["grippers"][str(k)].set_object(
-                g.Box([0.02, 0.02, 0.02]), g.MeshLambertMaterial(color=GRIPPER)
+                g.Box([0.02, 0.02, 0.02]), g.MeshLambertMaterial(color=rgb)
             )
         for k, (x, y, radius, height) in enumerate(cylinders):
             node = self.vis["obstacles"][f"cylinder{k}"]
@@ -150,12 +171,30 @@ class MeshcatView:
         default when the server has it: JupyterHub, a remote server or a local JupyterLab);
         "direct", an iframe at 127.0.0.1 (the browser on the kernel's machine: the default
         without the proxy); "picture", a picture of the scene that each `update` redraws
-        (the default on a hosted Jupyter without the proxy, such as Colab)."""
-        from IPython.display import IFrame
-
+        (the default on a hosted Jupyter without the proxy, such as Colab). With a `legend`
+        (which gripper is which), it is shown above the view with the axes' colours."""
         via = via or _default_route()
         if via not in ("proxy", "direct", "picture"):
             raise ValueError(f"via must be 'proxy', 'direct' or 'picture', got {via!r}")
+        view = self._show(height, via)
+        if self.legend is None:
+            return view
+        import ipywidgets
+        from IPython.display import display
+
+        key = ipywidgets.HTML(
+            f"<small>{html.escape(self.legend)}; axes at the origin: x red, y green, z blue</small>"
+        )
+        if not isinstance(view, ipywidgets.Widget):
+            shown = ipywidgets.Output()
+            with shown:
+                display(view)
+            view = shown
+        return ipywidgets.VBox([key, view])
+
+    def _show(self, height, via):
+        from IPython.display import IFrame
+
         if via == "picture":
             import ipywidgets
 
@@ -169,7 +208,8 @@ class MeshcatView:
         return IFrame(self.url(), width="100%", height=height)
 
     def update(self, points, gripper_poses):
-        """Move the object's points and the grippers; recolour the targets by distance."""
+        """Move the object's points and the grippers; recolour the targets by distance; and
+        frame the camera anew (`refit`) when a point has left the middle of the view."""
         for i, point in enumerate(points):
             self.vis["object"][str(i)].set_transform(tf.translation_matrix(point))
         for k, pose in enumerate(gripper_poses):
@@ -178,9 +218,21 @@ class MeshcatView:
             self.vis["targets"].set_object(
                 g.PointCloud(self.targets.T, _target_colors(self.targets, points), size=0.01)
             )
+        points = np.asarray(points, dtype=float)
+        if self.camera is not None and not in_view(points, self.camera, margin=MARGIN):
+            self.refit(points)
         if self.picture is not None and time.monotonic() - self._last_picture > 0.3:
             self._last_picture = time.monotonic()
             self.picture.value = _picture(points, gripper_poses, self.scene)
+
+    def refit(self, points):
+        """Frame the camera on `points` and the obstacles, as at the start, and send it to the
+        page (`meshcat_server` moves the view to it; a reader's own turning of the view stays
+        until the next refit)."""
+        self.camera = frame_camera(points, **self._framing)
+        for name in ("eye", "target"):
+            where = self.camera["position"] if name == "eye" else self.camera["target"]
+            self.vis["dimrig_camera"][name].set_transform(tf.translation_matrix(where))
 
     def close(self):
         """Stop the meshcat server. Closing twice is harmless."""
