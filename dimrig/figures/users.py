@@ -46,7 +46,12 @@ def draw_fig6(out, quick, results):
     """Fig. 6: the collaborative folding, with the plane of symmetry and the robot's points
     coloured by the distance to their match; and a replay page."""
     from ..viz.replay import save_replay
-    from ..viz.snapshots import USER_AND_ROBOT, snapshot_strip, symmetry_marks
+    from ..viz.snapshots import (
+        USER_AND_ROBOT,
+        USER_AND_ROBOT_LEGEND,
+        snapshot_strip,
+        symmetry_marks,
+    )
 
     (history,) = results
     n = round(np.sqrt(history.points.shape[1]))
@@ -73,6 +78,7 @@ def draw_fig6(out, quick, results):
         every=4,
         grid=n,
         gripper_colors=USER_AND_ROBOT,
+        legend=USER_AND_ROBOT_LEGEND,
         azimuth=-100,
         elevation=40,
     )
@@ -145,7 +151,12 @@ def draw_fig8(out, quick, results):
     import matplotlib.pyplot as plt
 
     from ..viz.replay import save_replay
-    from ..viz.snapshots import USER_AND_ROBOT, snapshot_strip, symmetry_marks
+    from ..viz.snapshots import (
+        USER_AND_ROBOT,
+        USER_AND_ROBOT_LEGEND,
+        snapshot_strip,
+        symmetry_marks,
+    )
 
     runs = dict(zip((True, False), results, strict=True))
     history = runs[True]
@@ -185,6 +196,7 @@ def draw_fig8(out, quick, results):
         every=2,
         grid=round(np.sqrt(history.points.shape[1])),
         gripper_colors=USER_AND_ROBOT,
+        legend=USER_AND_ROBOT_LEGEND,
         azimuth=-100,
         elevation=40,
     )

@@ -6,7 +6,7 @@
   const data = JSON.parse(document.getElementById("replay-data").textContent);
   const THREE = MeshCat.THREE;
   const viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-  viewer.set_property(["Axes"], "visible", false);
+  viewer.set_property(["Axes"], "visible", true); // the legend names their colours
 
   function decode(text, Type) {
     const raw = atob(text);

@@ -31,12 +31,13 @@ PAGE = """<!DOCTYPE html>
     align-items: center; padding: 6px 10px; background: rgba(255, 255, 255, 0.85); }}
   #replay-slider {{ flex: 1; }}
   #replay-label {{ min-width: 16em; }}
+  #replay-legend {{ color: #444; }}
 </style></head>
 <body>
 <div id="meshcat-pane"></div>
 <div id="replay-bar"><button id="replay-play">&#x25B6; play</button>
 <input id="replay-slider" type="range" min="0" value="0" step="1">
-<span id="replay-label"></span></div>
+<span id="replay-label"></span><small id="replay-legend">{legend}</small></div>
 <script>{meshcat}</script>
 <script type="application/json" id="replay-data">{data}</script>
 <script>{player}</script>
@@ -143,6 +144,7 @@ def save_replay(
     azimuth=-60.0,
     elevation=30.0,
     gripper_colors=None,
+    legend=None,
     autoplay=True,
     title="dimrig replay",
 ):
@@ -156,7 +158,8 @@ def save_replay(
     `azimuth` and `elevation` in degrees. Under the view: play, pause and a time slider, with
     the iteration and rho. One frame in `every`, played at `fps`. `gripper_colors` (any
     matplotlib colours, one per gripper) tell the user's grippers from the robot's; blue by
-    default. Returns the path.
+    default; `legend` says so under the view, beside the colours of the axes drawn at the
+    origin. Returns the path.
     """
     points = np.asarray(history.points[::every], dtype=float)
     poses = np.asarray(history.gripper_poses[::every], dtype=float)
@@ -209,7 +212,9 @@ def save_replay(
         fps=fps,
         autoplay=autoplay,
     )
+    key = "axes at the origin: x red, y green, z blue"
     page = PAGE.format(
+        legend=html.escape(key if legend is None else f"{legend}; {key}"),
         title=title,
         meshcat=MESHCAT_BUNDLE.read_text(),
         data=json.dumps(data).replace("</", "<\\/"),

@@ -5,6 +5,7 @@ import numpy as np
 
 # The grippers of Figs. 6 and 8, for `gripper_colors`: the user's two grey, the robot's two blue.
 USER_AND_ROBOT = ["0.5", "0.5", "tab:blue", "tab:blue"]
+USER_AND_ROBOT_LEGEND = "grey: the user's grippers (0 near, 1 far); blue: the robot's (2, 3)"
 
 
 def snapshot_strip(
