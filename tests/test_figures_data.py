@@ -67,4 +67,3 @@ def test_ext1_states_the_cloth_coverage_its_data_holds():
         covered = data[f"cloth_{float(best)}_coverage"]
     assert len(covered) >= 5
     assert int(coverage) == round(100 * np.median(covered))
-

@@ -141,6 +141,7 @@ def test_the_view_follows_the_object_and_tells_the_grippers_apart():
         view.update(fallen, np.tile(np.eye(4), (4, 1, 1)))
         assert view.camera != first and in_view(fallen, view.camera, margin=0.1)
         shown = view.show(via="direct")
-        assert "grey: your grippers" in shown.children[0].value and "x red" in shown.children[0].value
+        key = shown.children[0].value
+        assert "grey: your grippers" in key and "x red" in key
     with pytest.raises(ValueError, match="gripper_colors"):
         MeshcatView(30, 4, points=cloth, gripper_colors=colors[:3])

@@ -393,7 +393,10 @@ def draw_lambda_paper(out, quick, results):
             + " and ".join(f"{1000 * p:.0f}" for p in path)
             + " mm to get "
             + " and ".join(f"{1000 * d:.1f}" for d in net)
-            + f" mm away; at the end the task's and Algorithm 1's twists at cosine {cosine:.2f}"
+            + " mm away, at heights "
+            + " and ".join(f"{z:.2f}" for z in history.gripper_poses[-1, :, 2, 3])
+            + f" m (the table top at {TABLE_TOP} m); at the end the task's and Algorithm 1's "
+            f"twists at cosine {cosine:.2f}; torn in {len(history.torn)} iterations"
         )
     ax.set(xlabel="iteration", ylabel="table covered (%)")
     ax.set_title(
@@ -408,6 +411,8 @@ def draw_lambda_paper(out, quick, results):
         lams=np.array(lams),
         coverage=held([h.coverage for h in results]),
         lengths=np.array([len(h) for h in results]),
+        final_grippers=np.stack([h.gripper_poses[-1, :, :3, 3] for h in results]),
+        torn=np.array([len(h.torn) for h in results]),
     )
     shows = "; ".join(said)
     gained = 100 * (results[1].coverage[-1] - results[0].coverage[-1])
