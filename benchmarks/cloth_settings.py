@@ -8,8 +8,9 @@ of the cloth's or the world's options changed, run in a process of its own for `
 (seed 0, the figures' jitter). A row: the median wall time of one command (`move_grippers`)
 over the run, the largest strain of any pair once the cloth has settled (before control) and
 how many pairs are then past lambda, the iterations whose largest strain is above 100 % (a
-torn cloth), the largest strain during control, and the coverage at the end. The settings run
-one after another, so that their times compare.
+torn cloth), the largest strain during control, and the coverage at the end. The settings of
+one invocation run one after another; invocations run side by side share the cores, and their
+times then compare only roughly (benchmarks/README.md says how its table was run).
 """
 
 import argparse
@@ -32,31 +33,20 @@ SETTINGS = {
     "margin 2 mm": dict(BEFORE, margin=0.002, radian_length=1.0),
     "margin 1 cm": dict(BEFORE, margin=0.01, radian_length=1.0),
     "damping 1": dict(BEFORE, damping=1.0, radian_length=1.0),
-    "mass 0.5": dict(BEFORE, mass=0.5, radian_length=1.0),
     "12 + 0": dict(BEFORE, settle_steps=0, radian_length=1.0),
     "dt 1/600, 10 + 5": dict(
         BEFORE, dt=1 / 600, steps_per_command=10, settle_steps=5, radian_length=1.0
     ),
     "solver 10, 12 + 6": dict(BEFORE, settle_steps=6, solver_iterations=10, radian_length=1.0),
-    "before, the paper's clamp": dict(BEFORE, radian_length=0.05),
     "friction 0.2": dict(BEFORE, friction=0.2, radian_length=1.0),
     "dt 1/1440, 24 + 12": dict(
         BEFORE, dt=1 / 1440, steps_per_command=24, settle_steps=12, radian_length=1.0
     ),
     "springs 300": dict(BEFORE, stiffness=300.0, radian_length=1.0),
-    "dt 1/1440, 12 + 6": dict(
-        BEFORE, dt=1 / 1440, steps_per_command=12, settle_steps=6, radian_length=1.0
-    ),
     "dt 1/1440, 8 + 4 (PAPER_SCALE)": dict(
         BEFORE, dt=1 / 1440, steps_per_command=8, settle_steps=4, radian_length=1.0
     ),
-    "dt 1/1080, 8 + 4": dict(
-        BEFORE, dt=1 / 1080, steps_per_command=8, settle_steps=4, radian_length=1.0
-    ),
     "sdf 1 cm": dict(BEFORE, sdf_voxel=0.01, radian_length=1.0),
-    "sdf 1 cm, 12 + 6": dict(BEFORE, settle_steps=6, sdf_voxel=0.01, radian_length=1.0),
-    "sdf 5 cm, 12 + 6": dict(BEFORE, settle_steps=6, sdf_voxel=0.05, radian_length=1.0),
-    "no bending, 12 + 6": dict(BEFORE, settle_steps=6, bending=False, radian_length=1.0),
 }
 
 

@@ -1,11 +1,11 @@
 """Processes that end with the process that started them.
 
 dimrig starts helper processes that must not outlive their owner: the meshcat server of a live
-view (its kernel's), the pool workers of `make figures`, `grade` and the chapters' sweeps, and
-each graded submission. Python ends a pool's workers when the pool's owner exits normally, but
-not when it is killed (SIGKILL, or a kernel shut down hard): the workers, and a server started
-in a session of its own, are then re-parented and go on. `die_with_parent` makes a process
-watch for that.
+view (its kernel's), the process-pool workers of `make figures`, `grade` and the chapters'
+sweeps, and each graded submission (Dask's workers are Dask's to manage). Python ends a
+pool's workers when the pool's owner exits normally, but not when it is killed (SIGKILL, or a
+kernel shut down hard): the workers, and a server started in a session of its own, are then
+re-parented and go on. `die_with_parent` makes a process watch for that.
 """
 
 import os
@@ -21,7 +21,9 @@ def die_with_parent(parent=None, interval=0.5):
     once instead of watching its new parent. A daemon thread compares `os.getppid()` with
     `parent`: once they differ, the process has been re-parented (to init or a subreaper) and
     exits with status 1, without cleaning up (there is nobody left to report to). Costs one
-    wake-up per `interval`. A pool's `initializer`, or the first call of a server's main."""
+    wake-up per `interval`. A thread: code that holds the interpreter's lock for long (a long
+    call into C) delays it, and it watches this process only, not processes it starts. A
+    pool's `initializer`, or the first call of a server's main."""
     parent = os.getppid() if parent is None else int(parent)
 
     def watch():

@@ -133,16 +133,24 @@ def main(argv=None):
         # last runs of one figure finish before the next figure's start; the figures then
         # find them in the cache (and in `fresh`, under --force).
         everything = [run for figure in wanted for run in figure.runs(args.quick)]
-        sweeps.compute(
-            everything,
-            executor=executor,
-            cache=cache,
-            force=args.force,
-            fresh=fresh,
-            progress="runs",
-            keep=False,
-        )
+        failed = None
+        try:
+            sweeps.compute(
+                everything,
+                executor=executor,
+                cache=cache,
+                force=args.force,
+                fresh=fresh,
+                progress="runs",
+                keep=False,
+            )
+        except sweeps.RunsFailed as error:  # draw what can be drawn, then say what failed
+            failed = error
+            print(f"{error}; the figures whose runs are all done are drawn", file=sys.stderr)
         for figure in wanted:
+            if failed is not None and not sweeps.cached(figure.runs(args.quick), cache):
+                print(f"{figure.name}: not drawn, some of its runs failed", file=sys.stderr)
+                continue
             results = sweeps.compute(
                 figure.runs(args.quick),
                 executor=executor,
@@ -159,7 +167,7 @@ def main(argv=None):
     previous = index.read_text() if index.exists() else ""
     index.write_text(_index(made, args.quick, previous))
     print(f"{len(made)} of {len(args.only)} figures made; index in {out / 'README.md'}")
-    return 0
+    return 0 if failed is None else 1
 
 
 if __name__ == "__main__":

@@ -143,7 +143,13 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
     torn = [np.sum(x > 1.0) for x in during]
     grippers_far = all(np.all(h.gripper_poses[-1, :, 1, 3] > TABLE_HALF / 2) for h in results)
     shows = (
-        f"pybullet cloth, {n} x {n} nodes, {len(history)} iterations, a target covered within "
+        f"pybullet cloth, {n} x {n} nodes, "
+        + (
+            f"{len(history)} iterations"
+            if len({len(h) for h in results}) == 1
+            else f"{median_range([len(h) for h in results], 0)} iterations"
+        )
+        + f", a target covered within "
         f"{100 * covered:.0f} cm, median (range) over {len(results)} seeds: "
         f"{median_range(start, 0, 100)} % of the table covered at the "
         f"start, {median_range(end, 0, 100)} % at the end (rho "
@@ -224,7 +230,11 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
     medians = [np.median(coverage[s][:, -1]) for s in sigmas]
     falling = bool(np.all(np.diff(medians) <= 0))
     n = round(np.sqrt(results[0].points.shape[1]))
-    higher = "" if diverged[high] else ", so ours first diverges, if at all, above the noise run"
+    higher = (
+        ""
+        if diverged[high]
+        else f", so ours first diverges, if at all, at more noise than {1000 * high:.0f} mm"
+    )
     differs = (
         f"the paper's cloth diverged at high noise; ours, {n} x {n} nodes, diverged (ended with "
         f"rho above its start) in {diverged[high]} of {len(seeds)} runs at {1000 * high:.0f} mm"
@@ -418,7 +428,7 @@ def draw_lambda_paper(out, quick, results):
     gained = 100 * (results[1].coverage[-1] - results[0].coverage[-1])
     differs = (
         f"not in the paper: with Algorithm 1 all but off (lambda {1000 * LOOSE_LAMBDA:g} mm) the "
-        f"45 x 45 cloth ends covering {gained:+.0f} points of the table against the paper's "
-        f"lambda, one seed"
+        f"45 x 45 cloth ends covering {abs(gained):.0f} points {'more' if gained > 0 else 'less'} "
+        f"of the table than with the paper's lambda (one seed)"
     )
     return [png, data], shows, differs

@@ -102,8 +102,10 @@ class MeshcatView:
             self.close()  # never leave a server behind
             raise
         framed = [np.zeros((0, 3))] if points is None else [np.asarray(points, dtype=float)]
+        self._fixed = np.zeros((0, 3))  # framed with the object each time: the targets
         if targets is not None:
-            framed.append(np.asarray(targets, dtype=float).reshape(-1, 3))
+            self._fixed = np.asarray(targets, dtype=float).reshape(-1, 3)
+            framed.append(self._fixed)
         self.camera = None
         self._framing = dict(cylinders=list(cylinders), boxes=list(boxes), room=ROOM)
         if any(len(f) for f in framed) or cylinders or boxes:
@@ -226,10 +228,10 @@ class MeshcatView:
             self.picture.value = _picture(points, gripper_poses, self.scene)
 
     def refit(self, points):
-        """Frame the camera on `points` and the obstacles, as at the start, and send it to the
-        page (`meshcat_server` moves the view to it; a reader's own turning of the view stays
-        until the next refit)."""
-        self.camera = frame_camera(points, **self._framing)
+        """Frame the camera on `points`, the targets and the obstacles, as at the start, and
+        send it to the page (`meshcat_server` moves the view to it; a reader's own turning of
+        the view stays until the next refit)."""
+        self.camera = frame_camera(np.concatenate([points, self._fixed]), **self._framing)
         for name in ("eye", "target"):
             where = self.camera["position"] if name == "eye" else self.camera["target"]
             self.vis["dimrig_camera"][name].set_transform(tf.translation_matrix(where))
