@@ -67,3 +67,25 @@ def test_ext1_states_the_cloth_coverage_its_data_holds():
         covered = data[f"cloth_{float(best)}_coverage"]
     assert len(covered) >= 5
     assert int(coverage) == round(100 * np.median(covered))
+
+
+def test_fig5_at_the_paper_s_scale_holds_whole_converged_runs_over_five_seeds():
+    """Fig. 5 at 45 x 45: at least 5 seeds, each run either stopped by the book's rule
+    (`Converged`, recomputed here by hand) or at its cap, the cloth never torn (strain at most
+    1.0 in any iteration), and the index stating where each run stopped."""
+    row = _row("fig5-paper-scale")
+    with np.load(FIGURES / "fig5-cloth-spreading-paper-scale.npz") as data:
+        coverage, stretch, lengths = data["coverage"], data["stretch"], data["lengths"]
+    assert len(lengths) >= 5
+
+    def stops(curve):  # the rule, by hand: improved on its start, then no new best
+        before = curve[:-100].max()
+        return before >= curve[0] + 0.01 and curve[-100:].max() - before < 0.01
+
+    for curve, strain, length in zip(coverage, stretch, lengths, strict=True):
+        assert strain[:length].max() <= 1.0
+        curve = curve[:length]
+        assert stops(curve) or length == 2000
+        assert not any(stops(curve[:t]) for t in range(101, length))  # not any earlier
+    assert ", ".join(str(n) for n in lengths) in row
+    assert "tore in none of its" in row
