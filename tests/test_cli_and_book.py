@@ -67,7 +67,12 @@ def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
 def test_paper_scale_figures_are_made_only_when_asked():
     from dimrig.figures.cli import _parse
 
-    scaled = ["fig5-paper-scale", "fig7-paper-scale", "fig5-clamp-paper-scale"]
+    scaled = [
+        "fig5-paper-scale",
+        "fig7-paper-scale",
+        "fig5-clamp-paper-scale",
+        "fig5-lambda-paper-scale",
+    ]
     assert _parse(["--paper-scale"])[1].only == scaled
     assert not set(scaled) & set(_parse([])[1].only)
     assert _parse(["--paper-scale", "--only", "fig7"])[1].only == ["fig7-paper-scale"]
