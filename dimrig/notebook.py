@@ -25,8 +25,11 @@ def unattended():
 
 
 def interactive():
-    """True when a person runs the chapter: not in the tests, and not unattended."""
-    return not test_mode() and not unattended()
+    """True when a person runs the chapter: not in the tests, and not unattended. With
+    DIMRIG_TEST=browser the chapter runs short and still shows its panels and bars, for a
+    test that drives them in a real browser (tests/test_jupyterlab.py)."""
+    driven = os.environ.get("DIMRIG_TEST") == "browser"
+    return (driven or not test_mode()) and not unattended()
 
 
 def progress_bar(label):

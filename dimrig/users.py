@@ -86,6 +86,7 @@ class ScriptedUser:
 
 
 AXES = {"x": 0, "y": 1, "z": 2}  # the buttons' translation axes
+CLOSED = "the panel is closed: make a new world and WidgetUser"
 
 
 class WidgetUser:
@@ -96,8 +97,9 @@ class WidgetUser:
     `press(gripper, twist)` is what a button does, and can be called from code (the tests and
     the book's test mode do); `wait(iterations)` lets the robot catch up while the person
     holds still. `history` joins every press's History; `view` (a
-    `dimrig.viz.scene.MeshcatView`, or anything with `update(points, poses)`) follows each
-    press. The buttons come from `widget()`, which imports ipywidgets when called.
+    `dimrig.viz.scene.MeshcatView`, or anything with `update(points, poses)` and `close()`)
+    follows each press. `close()` stops the world and the view. The buttons come from
+    `widget()`, which imports ipywidgets when called.
     """
 
     def __init__(
@@ -113,6 +115,7 @@ class WidgetUser:
             if regrasping
         ]
         self.done = False
+        self.closed = False
         self._twists = np.zeros((n_grippers, 6))
         self._histories = []
 
@@ -127,8 +130,7 @@ class WidgetUser:
 
     def press(self, gripper, twist):
         """Move user gripper `gripper` by the (6,) twist, over `repeats` iterations."""
-        if self.done:
-            raise ValueError("the collaboration is over (after the hand-off)")
+        self._check_open()
         self._twists = np.zeros((self.n_grippers, 6))
         self._twists[gripper] = np.asarray(twist, dtype=float) / self.repeats
         try:
@@ -138,24 +140,43 @@ class WidgetUser:
 
     def wait(self, iterations=20):
         """Hold the user's grippers still for `iterations` while the robot goes on."""
+        self._check_open()
+        self._run(iterations)
+
+    def _check_open(self):
+        if self.closed:
+            raise ValueError(CLOSED)
         if self.done:
             raise ValueError("the collaboration is over (after the hand-off)")
-        self._run(iterations)
 
     def _run(self, iterations):
         self._histories.append(run(self.world, self.task, self.controller, iterations, user=self))
+        self._show()
+
+    def _show(self):
         if self.view is not None:
             self.view.update(self.world.sense_points(), self.world.gripper_poses())
 
     def regrasp(self):
-        """The next re-grasp of the plan; the last one is the hand-off, which ends it."""
+        """The next re-grasp of the plan; the last one is the hand-off, which ends it. The
+        step is taken off the plan only once it has been done."""
+        if self.closed:
+            raise ValueError(CLOSED)
         if not self.regrasps:
             raise ValueError("no re-grasp is left in the plan")
-        for kind, argument in self.regrasps.pop(0):
+        for kind, argument in self.regrasps[0]:
             regrasp(self.world, kind, argument)
+        self.regrasps.pop(0)
         self.done = not self.regrasps
+        self._show()
+
+    def close(self):
+        """Stop the simulation and the view; nothing can be pressed after. Closing twice is
+        harmless."""
+        self.closed = True
         if self.view is not None:
-            self.view.update(self.world.sense_points(), self.world.gripper_poses())
+            self.view.close()
+        self.world.close()
 
     @property
     def history(self):
@@ -164,36 +185,49 @@ class WidgetUser:
     def widget(self):
         """The panel: for each user gripper, buttons +/- x, y, z and a turn about z; the step
         (1 to 5 cm) and how many steps a press makes; "robot: catch up", which holds the
-        user's grippers still for 20 iterations; "re-grasp"; and a status line with rho and
-        what went wrong, if anything. Buttons that can no longer act are disabled."""
+        user's grippers still for 20 iterations; "re-grasp"; "close"; and a status line with
+        rho. Buttons that can no longer act are disabled. An error that a button meets is
+        shown on the status line, once, and closes the panel: after it the world's state is
+        not known, so every button is disabled."""
         import ipywidgets as widgets
 
         status = widgets.HTML()
         step = widgets.IntSlider(
             value=round(100 * self.step), min=1, max=5, description="step (cm)"
         )
-        times = widgets.IntSlider(value=1, min=1, max=10, description="steps a press")
+        times = widgets.IntSlider(
+            value=1,
+            min=1,
+            max=10,
+            description="steps a press",
+            style={"description_width": "initial"},  # the default width cuts the label
+        )
         moves, rows = [], []
 
         def show(problem=None):
-            left = len(self.regrasps)
-            text = f"rho {self.error():.2f} m, re-grasps left: {left}"
-            if self.done:
-                text += " (handed off: the fold is done)"
+            if self.closed:
+                text = "closed: the simulation and the view are stopped; run the cell again"
+            else:
+                text = f"rho {self.error():.2f} m, re-grasps left: {len(self.regrasps)}"
+                if self.done:
+                    text += " (handed off: the fold is done)"
             if problem:
                 text += f' <b style="color: #b00">{html.escape(problem)}</b>'
             status.value = text
             for button in moves:
-                button.disabled = self.done
-            regrasp_button.disabled = not self.regrasps
+                button.disabled = self.done or self.closed
+            regrasp_button.disabled = self.closed or not self.regrasps
+            close_button.disabled = self.closed
 
         def acting(action):
             def on_click(_):
                 try:
                     action()
-                    show()
                 except Exception as error:  # shown in the notebook, not only in the log
+                    self.close()
                     show(f"{type(error).__name__}: {error}")
+                else:
+                    show()
 
             return on_click
 
@@ -223,6 +257,9 @@ class WidgetUser:
         moves.append(catch_up)
         regrasp_button = widgets.Button(description="re-grasp", button_style="warning")
         regrasp_button.on_click(acting(self.regrasp))
+        close_button = widgets.Button(description="close", button_style="danger")
+        close_button.on_click(acting(self.close))
         show()
         controls = widgets.HBox([step, times])
-        return widgets.VBox([*rows, controls, widgets.HBox([catch_up, regrasp_button]), status])
+        actions = widgets.HBox([catch_up, regrasp_button, close_button])
+        return widgets.VBox([*rows, controls, actions, status])

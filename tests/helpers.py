@@ -1,11 +1,38 @@
 """Small worlds and random inputs for the tests (the library has no toy world of its own)."""
 
 import os
+import shutil
 import time
+from pathlib import Path
 
 import numpy as np
+import pytest
 
 import dimrig
+
+CHROMIUM = shutil.which("chromium")
+needs_chromium = pytest.mark.skipif(
+    CHROMIUM is None and not os.environ.get("CI"),
+    reason="Debian's chromium is not installed (.ci/run installs it)",
+)
+
+
+def processes(*words):
+    """The ids of the processes running now whose command line holds one of `words`."""
+    running = set()
+    for folder in Path("/proc").glob("[0-9]*"):
+        try:
+            command = (folder / "cmdline").read_bytes()
+        except OSError:  # the process ended meanwhile
+            continue
+        if any(word.encode() in command for word in words):
+            running.add(folder.name)
+    return running
+
+
+def meshcat_servers():
+    """The process ids of the meshcat servers running now (other runs' ones included)."""
+    return processes("meshcat.servers", "dimrig.viz.meshcat_server")
 
 
 def random_pose(rng, spread=1.0):

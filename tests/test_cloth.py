@@ -229,6 +229,8 @@ def test_the_robot_gives_way_toward_the_centre(stretching):
 
 
 def test_the_widget_user_moves_its_gripper_and_the_robot_answers():
+    from ipywidgets import Button
+
     from dimrig.users import WidgetUser
 
     world, task, controller = collaborative_cloth(n=6)
@@ -266,7 +268,34 @@ def test_the_widget_user_moves_its_gripper_and_the_robot_answers():
             user.press(0, np.zeros(6))
         user.done = False  # as if the fold went on: the robot let go, and the failure is shown
         plus_z.click()
-        assert "ValueError: grasped[0] is empty" in status.value
+        assert "ValueError: grasped[0] is empty" in status.value and "closed" in status.value
+        assert user.closed and world.client is None  # a failure closes the panel ...
+        assert all(b.disabled for b in buttons.values() if isinstance(b, Button))  # ... all
+
+
+def test_the_widget_panel_closes_and_acts_no_more():
+    from ipywidgets import Button
+
+    from dimrig.users import WidgetUser
+
+    world, task, controller = collaborative_cloth(n=6)
+    user = WidgetUser(world, task, controller, folding_plan(6), repeats=2)
+    panel = user.widget()
+    buttons = {b.description: b for row in panel.children for b in getattr(row, "children", ())}
+    status = panel.children[-1]
+    buttons["robot: catch up"].click()
+    assert len(user.history) == 20 and "rho" in status.value
+    buttons["close"].click()
+    assert world.client is None and "closed" in status.value and "rho" not in status.value
+    assert all(b.disabled for b in buttons.values() if isinstance(b, Button))
+    left = len(user.regrasps)
+    for action in (user.regrasp, user.wait, lambda: user.press(0, np.zeros(6))):
+        with pytest.raises(ValueError, match="closed"):
+            action()
+    assert len(user.regrasps) == left  # no step of the plan used up
+    with pytest.raises(RuntimeError, match="closed"):
+        world.sense_points()
+    user.close()  # twice is harmless
 
 
 def test_the_cloth_options_reach_the_world():

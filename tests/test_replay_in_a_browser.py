@@ -1,25 +1,17 @@
 """A replay opens in a real headless browser, draws the scene, and moves."""
 
-import os
 import re
-import shutil
 import subprocess
-from pathlib import Path
 
 import matplotlib.image
 import numpy as np
 import pytest
+from helpers import CHROMIUM, meshcat_servers, needs_chromium
 
 from dimrig.experiments import cloth_spreading, rope_winding
 from dimrig.scenes import CYLINDER, FLOOR, TABLE_BOX, cylinder_targets, table_targets
 from dimrig.viz.replay import frame_camera, grid_faces, save_replay
 from dimrig.viz.scene import MeshcatView
-
-CHROMIUM = shutil.which("chromium")
-needs_chromium = pytest.mark.skipif(
-    CHROMIUM is None and not os.environ.get("CI"),
-    reason="Debian's chromium is not installed (.ci/run installs it)",
-)
 
 
 def screenshot(page, path, milliseconds, profile, attempts=3):
@@ -58,19 +50,6 @@ def _screenshot(page, path, milliseconds, profile):
         timeout=60,
     )
     return matplotlib.image.imread(path)[:, :, :3]
-
-
-def meshcat_servers():
-    """The process ids of the meshcat servers running now (other runs' ones included)."""
-    running = set()
-    for folder in Path("/proc").glob("[0-9]*"):
-        try:
-            command = (folder / "cmdline").read_bytes()
-        except OSError:  # the process ended meanwhile
-            continue
-        if b"meshcat.servers" in command or b"dimrig.viz.meshcat_server" in command:
-            running.add(folder.name)
-    return running
 
 
 def green_share(image):

@@ -4,14 +4,13 @@ with no network, then read in headless Chromium: math typeset, a plot, an embedd
 import json
 import os
 import re
-import shutil
 import subprocess
 
 import pytest
+from helpers import CHROMIUM, needs_chromium
 
 from dimrig import site
 
-CHROMIUM = shutil.which("chromium")
 pytest.importorskip("jupyter_book")
 
 CHAPTER = {
@@ -81,7 +80,7 @@ def test_the_site_has_its_pages_and_loads_nothing_from_the_network(built):
     assert "make book" in chapter and "You can open the visualizer" not in chapter
 
 
-@pytest.mark.skipif(CHROMIUM is None and not os.environ.get("CI"), reason="no chromium")
+@needs_chromium
 def test_a_browser_offline_finds_math_a_plot_and_a_replay(built, tmp_path):
     out, _ = built
     dom = subprocess.run(

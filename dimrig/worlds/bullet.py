@@ -81,6 +81,8 @@ class BulletWorld:
         self.obstacles.append(self.table)
 
     def _call(self, function, *args, **kwargs):
+        if self.client is None:
+            raise RuntimeError("this world is closed: make a new one")
         return function(*args, **kwargs, physicsClientId=self.client)
 
     # -- life cycle ---------------------------------------------------------------------------
