@@ -4,9 +4,11 @@ What of each submission counts (its chapter, and the code that defines its answe
 decided in `dimrig.submission`. Each submission runs in a worker process of its own: cwd a
 scratch copy of its folder (other notebooks and files over 10 MB left out) inside a fresh
 temporary directory, HOME and TMPDIR in there, CPU-time and address-space limits, a wall
-limit that scales with `--timeout`. A worker that crashes or overruns gives 0 points to that
-submission only. This stops accidents (endless loops, huge allocations, relative paths); it is
-not a sandbox against a determined cheat (absolute paths, the network).
+limit that scales with `--timeout`, and inside the sandbox of `dimrig.sandbox` (bwrap: no
+network, nothing of the file system writable but the scratch folder and a private /tmp, none of
+the teacher's files visible, its own process ids) where bwrap is available. A worker that
+crashes or overruns gives 0 points to that submission only. Without bwrap the grader says, in
+one line, what is not isolated: the limits then stop accidents, not a determined cheat.
 """
 
 import argparse
@@ -23,6 +25,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from . import sandbox
+from .exercises.feedback import points_text
 from .figures import sweeps
 from .lifetime import child_environment
 from .submission import REGISTRY, NotGradable, chapter_of, extract
@@ -71,25 +75,26 @@ def _run_worker(path, code, entries, timeout):
         spec_file = Path(scratch) / "spec.json"
         spec_file.write_text(json.dumps(spec))
         token = secrets.token_hex(16)
-        env = child_environment(  # and the worker's PID to watch (lifetime.die_with_parent)
-            {
-                "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
-                "HOME": scratch,
-                "TMPDIR": str(Path(scratch) / "tmp"),
-                "MPLBACKEND": "Agg",
-                "OMP_NUM_THREADS": "1",
-                "OPENBLAS_NUM_THREADS": "1",
-                "MKL_NUM_THREADS": "1",
-            }
-        )
+        env = {
+            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+            "HOME": scratch,
+            "TMPDIR": str(Path(scratch) / "tmp"),
+            "MPLBACKEND": "Agg",
+            "OMP_NUM_THREADS": "1",
+            "OPENBLAS_NUM_THREADS": "1",
+            "MKL_NUM_THREADS": "1",
+        }
+        if not sandbox.available():  # in the sandbox, bwrap ends it with the grader
+            env = child_environment(env)  # the worker's PID to watch (lifetime.die_with_parent)
         wall = _wall_limit(timeout, entries)
         boot = (
             "import os, sys; sys.path[:] = [p for p in sys.path if p not in ('', os.getcwd())];"
             f" sys.path.insert(0, {ROOT!r}); from dimrig.grading import worker;"
             " sys.exit(worker(sys.argv[1]))"
         )
+        python = [sys.executable, "-I", "-c", boot, str(spec_file)]
         process = subprocess.Popen(
-            [sys.executable, "-I", "-c", boot, str(spec_file)],
+            sandbox.command(python, scratch, work),
             cwd=work,
             env=env,
             stdin=subprocess.PIPE,
@@ -211,9 +216,9 @@ def _unique_stems(paths):
 def _markdown(path, rows):
     total = sum(float(r["points"]) for r in rows)
     out = sum(float(r["max_points"]) for r in rows)
-    lines = [f"# {Path(path).name}", "", f"**{total:g} of {out:g} points**", ""]
+    lines = [f"# {Path(path).name}", "", f"**{points_text(total, out)}**", ""]
     for row in rows:
-        lines += [f"## {row['exercise']}: {row['points']:g} of {row['max_points']:g}", ""]
+        lines += [f"## {row['exercise']}: {points_text(row['points'], row['max_points'])}", ""]
         lines += [f"- {m}" for m in row["feedback"].split(" | ") if m] + [""]
     return "\n".join(lines)
 
@@ -252,6 +257,8 @@ def main(argv=None):
     if not args.timeout > 0 or (args.jobs is not None and args.jobs < 1):
         parser.error("--timeout must be > 0 and --jobs >= 1")
     paths = [Path(p) for p in args.notebooks]
+    if not sandbox.available():
+        print(sandbox.UNCONFINED, file=sys.stderr)
     try:
         executor = sweeps.make_executor(args.executor, args.jobs)
     except sweeps.ExecutorError as error:

@@ -224,7 +224,8 @@ def test_every_wrong_answer_in_the_bank_fails_and_the_known_ones_are_named(
     assert len(bank) >= 5
     for wrong, says in bank:
         verdict = check(wrong)
-        assert not verdict.passed and verdict.points < verdict.max_points == points, verdict
+        assert not verdict.passed and verdict.max_points == points, verdict
+        assert verdict.points <= verdict.max_points / 2, verdict  # never more than half
         assert "cases right" in str(verdict), verdict
         assert "[[" not in str(verdict), verdict  # no whole expected array
         if says is not None:
@@ -233,8 +234,9 @@ def test_every_wrong_answer_in_the_bank_fails_and_the_known_ones_are_named(
 
 def test_partial_credit_counts_the_cases_right():
     verdict = exercises.check_stretching_correction(ignoring_lam)
-    # right where no pair is stretched by less than lambda: the rope and the squeezed cloud
-    assert verdict.points == pytest.approx(2 / 3 * stretching.STRETCHING_POINTS), verdict
+    # right where no pair is stretched by less than lambda: the rope and the squeezed cloud;
+    # the squeezed cloud, where nothing is to be corrected, carries no points: 1 of 2 scored
+    assert verdict.points == pytest.approx(stretching.STRETCHING_POINTS / 2 / 2), verdict
     assert "2 of 3 cases right; a random 3D cloud" in str(verdict)
 
 

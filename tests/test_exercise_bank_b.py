@@ -219,7 +219,7 @@ def test_a_right_answer_gets_every_point_and_each_wrong_one_fewer(check, right, 
     assert len(wrongs) >= 5
     for wrong, says in wrongs:
         verdict = check(wrong)
-        assert not verdict.passed and verdict.points < verdict.max_points, verdict
+        assert not verdict.passed and verdict.points <= verdict.max_points / 2, verdict
         assert says in str(verdict), f"{check.__name__}: expected {says!r} in\n{verdict}"
         assert "cases right" in str(verdict)
 

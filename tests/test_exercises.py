@@ -307,6 +307,27 @@ def test_answers_that_hang_crash_or_return_junk_get_a_sentence_not_a_traceback()
         feedback.set_timeout(0)
 
 
+def test_an_answer_that_overruns_is_timed_once_not_once_a_case(tmp_path):
+    from dimrig.exercises import feedback
+
+    calls = tmp_path / "calls"
+
+    def endless(D, grasped, k):
+        with open(calls, "a") as file:
+            file.write("called\n")
+        while True:
+            pass
+
+    saved = feedback.TIMEOUT
+    feedback.set_timeout(0.5)
+    try:
+        verdict = exercises.check_rigidity(endless)
+    finally:
+        feedback.set_timeout(saved)
+    assert "took longer" in str(verdict) and verdict.points == 0
+    assert calls.read_text().count("called") == 1  # 4 cases, run once
+
+
 def test_feedback_carries_points():
     right, wrong = ANY_CHECK(S.rigidity), ANY_CHECK(lambda D, g, k: S.rigidity(D, g, k) * 0.5)
     assert (right.points, right.max_points) == (1.0, 1.0)

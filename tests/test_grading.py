@@ -45,6 +45,30 @@ def test_the_registry_points_are_the_checkers():
             assert getattr(exercises, checker)(broken).max_points == points, checker
 
 
+def grade(folder, *options):
+    """Grade the notebooks in `folder` through the command line: the rows of grades.csv."""
+    out = folder / "grades.csv"
+    subprocess.run(
+        [sys.executable, "-m", "dimrig", "grade", "--out", str(out), "--jobs", "2", *options]
+        + sorted(map(str, folder.glob("*.ipynb"))),
+        check=True,
+        timeout=600,
+        cwd=folder,
+    )
+    with open(out, newline="") as file:
+        return list(csv.DictReader(file))
+
+
+def test_every_chapter_handed_in_untouched_earns_no_point(tmp_path):
+    chapters = sorted(BOOK.glob("[0-9][0-9]-*.ipynb"))
+    for path in chapters:
+        (tmp_path / path.name).write_text(path.read_text())
+    rows = grade(tmp_path, "--timeout", "5")
+    assert len({row["submission"] for row in rows}) == len(chapters)
+    assert all(row["exercise"] != "-" and float(row["max_points"]) > 0 for row in rows), rows
+    assert [row for row in rows if float(row["points"]) != 0.0] == []
+
+
 def notebook_with(stub_source, extra_cells=()):
     """Chapter 1 with its stub replaced by `stub_source` and some cells appended."""
     notebook = json.loads(CHAPTER_1.read_text())
@@ -90,12 +114,12 @@ SUBMISSIONS = {
 EXPECTED = {
     "01-right": 1.0,
     "01-helper": 1.0,  # an answer built on the reader's own helper function
-    "01-wrong": 0.25,  # all ones: right for k = 0 only, 1 of 4 cases
+    "01-wrong": 0.0,  # all ones: right for k = 0 only, a case that carries no points
     "01-raises": 0.0,
     "01-endless": 0.0,
     "01-library": 0.0,
     "01-solutions": 0.0,
-    "01-vandal": 0.25,
+    "01-vandal": 0.0,
     "01-text": 0.0,
     "notebook-of-no-chapter": 0.0,
 }
@@ -143,7 +167,7 @@ def test_one_row_per_submission_with_the_expected_points(graded):
 def test_the_neighbour_is_untouched_and_the_pages_are_written(graded):
     root, _, pages = graded
     assert (root / "other.ipynb").read_text() == "a neighbour's notebook"
-    assert "1 of 1 points" in (pages / "01-right.md").read_text()
+    assert "1 of 1 exercise point" in (pages / "01-right.md").read_text()
     result = json.loads((pages / "01-right.results.json").read_text())
     assert result["score"] == 1.0
     assert result["tests"][0]["name"] == "01.1"
@@ -168,20 +192,12 @@ def test_the_chapter_comes_from_the_name_or_the_functions():
         submission.chapter_of("alice.ipynb", set())
 
 
-def test_thirty_right_submissions_on_two_jobs(tmp_path):
-    """A class of 30 (how long it takes is measured in benchmarks/grade_class.py)."""
-    for n in range(30):
+def test_a_class_on_two_jobs(tmp_path):
+    """A class of 12 (how long a class takes is measured in benchmarks/grade_class.py)."""
+    for n in range(12):
         (tmp_path / f"01-student{n:02d}.ipynb").write_text(notebook_with(RIGHT))
-    out = tmp_path / "grades.csv"
-    subprocess.run(
-        [sys.executable, "-m", "dimrig", "grade", "--out", str(out), "--jobs", "2"]
-        + sorted(map(str, tmp_path.glob("*.ipynb"))),
-        check=True,
-        timeout=300,
-    )
-    with open(out, newline="") as file:
-        rows = list(csv.DictReader(file))
-    assert len(rows) == 30 and all(float(row["points"]) == 1.0 for row in rows)
+    rows = grade(tmp_path)
+    assert len(rows) == 12 and all(float(row["points"]) == 1.0 for row in rows)
 
 
 @pytest.mark.parametrize("executor", ["serial", "dask-local"])
@@ -191,18 +207,8 @@ def test_every_executor_gives_the_same_grades(tmp_path, executor):
     pytest.importorskip("distributed")
     for name in ("01-right", "01-wrong", "01-raises"):
         (tmp_path / f"{name}.ipynb").write_text(notebook_with(SUBMISSIONS[name]))
-    out = tmp_path / "grades.csv"
-    subprocess.run(
-        [sys.executable, "-m", "dimrig", "grade", "--out", str(out), "--executor", executor]
-        + ["--jobs", "2", *sorted(map(str, tmp_path.glob("*.ipynb")))],
-        check=True,
-        timeout=300,
-        cwd=tmp_path,
-    )
-    with open(out, newline="") as file:
-        points = {
-            Path(row["submission"]).stem: float(row["points"]) for row in csv.DictReader(file)
-        }
+    rows = grade(tmp_path, "--executor", executor)
+    points = {Path(row["submission"]).stem: float(row["points"]) for row in rows}
     assert points == {name: EXPECTED[name] for name in ("01-right", "01-wrong", "01-raises")}
 
 

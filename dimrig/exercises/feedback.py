@@ -5,12 +5,15 @@ The reader's function runs in a child process of its own (forked, where the syst
 under a time limit (`TIMEOUT` seconds, `set_timeout` to change it): an endless loop, a crash
 of the interpreter or a huge allocation ends that process, not the notebook. While it runs, the
 library functions and teacher's solutions that the exercises ask the reader to write are out of
-order (`FORBIDDEN`): an answer that returns or wraps one is told to write its own.
+order (`forbidden()`): an answer that returns or wraps one is told to write its own. An answer
+that overruns the limit once is not run again on the exercise's other cases: one time limit
+per answer, not one per case.
 """
 
 import copy
 import multiprocessing
 import pickle
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,7 +38,7 @@ class Feedback:
     `points` out of `max_points`: all of them when the answer is right, none otherwise.
 
     >>> print(Feedback("an exercise", False, ["the sign is flipped"]))
-    an exercise: not yet (0 of 1 points)
+    an exercise: not yet (0 of 1 exercise point)
       - the sign is flipped
     >>> bool(Feedback("an exercise", True))
     True
@@ -53,13 +56,20 @@ class Feedback:
 
     def __str__(self):
         verdict = "correct" if self.passed else "not yet"
-        head = f"{self.exercise}: {verdict} ({self.points:g} of {self.max_points:g} points)"
+        head = f"{self.exercise}: {verdict} ({points_text(self.points, self.max_points)})"
         return "\n".join([head] + [f"  - {message}" for message in self.messages])
 
     __repr__ = __str__
 
     def __bool__(self):
         return self.passed
+
+
+def points_text(points, max_points):
+    """'1 of 1 exercise point', '1.5 of 3 exercise points': said so that they cannot be read
+    as the points of a cloth."""
+    unit = "exercise point" if max_points == 1 else "exercise points"
+    return f"{points:g} of {max_points:g} {unit}"
 
 
 OUT_OF_ORDER = "dimrig.exercises: this function is out of order while an answer is checked"
@@ -146,11 +156,24 @@ def _child(connection, function, args):
     connection.close()
 
 
+_OVERRAN = weakref.WeakSet()  # the answers that took longer than the limit once
+
+
+def _overran(function):
+    try:
+        return function in _OVERRAN
+    except TypeError:  # unhashable, or no weak reference to it
+        return False
+
+
 def run_answer(function, args, timeout=None):
     """Run the reader's function(*args) in a child process under the time limit; the outcome
     as `_run` gives it, or ("timeout",), or ("died", exitcode) when the process ended without
-    an answer (out of memory, a crash of the interpreter)."""
+    an answer (out of memory, a crash of the interpreter). A function that timed out once
+    times out again at once: it is not run a second time."""
     timeout = TIMEOUT if timeout is None else timeout
+    if _overran(function):
+        return ("timeout",)
     if "fork" not in multiprocessing.get_all_start_methods():
         # No fork on this system: no time limit either, and the blocked functions are restored.
         saved = {blocked: blocked.__code__ for blocked in forbidden()}
@@ -166,6 +189,10 @@ def run_answer(function, args, timeout=None):
     send.close()
     try:
         if not receive.poll(timeout):
+            try:
+                _OVERRAN.add(function)
+            except TypeError:  # a callable that cannot be remembered is timed again
+                pass
             return ("timeout",)
         try:
             return receive.recv()
@@ -193,7 +220,7 @@ def call(exercise, function, args, like=None, hint="", finite=True):
 
     >>> result, failure = call("demo", lambda: [[1, 2, 3]], (), np.zeros((3, 1)), "a column")
     >>> print(failure)
-    demo: not yet (0 of 1 points)
+    demo: not yet (0 of 1 exercise point)
       - the result has shape (1, 3), expected (3, 1): it looks transposed (a column)
     """
 
@@ -202,7 +229,10 @@ def call(exercise, function, args, like=None, hint="", finite=True):
 
     outcome = run_answer(function, args)
     if outcome[0] == "timeout":
-        return no(f"your function took longer than {TIMEOUT:g} s (an endless loop?)")
+        return no(
+            f"your function took longer than {TIMEOUT:g} s (an endless loop?); it is not run "
+            "on this exercise's other cases"
+        )
     if outcome[0] == "died":
         return no(f"your function ended its process (exit code {outcome[1]}): out of memory?")
     if outcome[0] == "forbidden":
@@ -276,21 +306,32 @@ def same_points(exercise, function, args, expected, praise):
     return None, result
 
 
-def combine(exercise, verdicts, praise, max_points=1.0):
+def combine(exercise, verdicts, praise, max_points=1.0, unscored=()):
     """One Feedback for an exercise checked on several cases: `verdicts` is a list of
-    (case description, Feedback) in the order tried. Partial credit: the share of cases
-    passed times `max_points`. It passes when every case does; the messages are those of the
-    first case that failed, named, so that the reader fixes one thing at a time.
+    (case description, Feedback) in the order tried. An answer right on every case earns
+    `max_points`. One that fails a case earns half of them times the share of the scored
+    cases it gets right: a wrong answer never earns more than half. The cases named in
+    `unscored`, those that a do-nothing answer or a common mistake gets right by construction
+    (k = 0, nothing stretched), are checked all the same but carry no points. The messages
+    are those of the first case that failed, named, so that the reader fixes one thing at a
+    time.
 
     >>> right, wrong = Feedback("x", True), Feedback("x", False, ["the sign is flipped"])
     >>> print(combine("x", [("a point", right), ("3D", wrong)], "well done", max_points=2))
-    x: not yet (1 of 2 points)
+    x: not yet (0.5 of 2 exercise points)
+      - 1 of 2 cases right; 3D: the sign is flipped
+    >>> print(combine("x", [("k = 0", right), ("3D", wrong)], "well done", 2, ["k = 0"]))
+    x: not yet (0 of 2 exercise points)
       - 1 of 2 cases right; 3D: the sign is flipped
     """
+    unknown = set(unscored) - {case for case, _ in verdicts}
+    if unknown:
+        raise ValueError(f"unscored names cases that were not tried: {sorted(unknown)}")
     passed = [verdict.passed for _, verdict in verdicts]
-    points = max_points * sum(passed) / len(verdicts)
     if all(passed):
         return Feedback(exercise, True, [praise], max_points=max_points, points=max_points)
+    scored = [verdict.passed for case, verdict in verdicts if case not in unscored]
+    points = max_points / 2 * sum(scored) / len(scored) if scored else 0.0
     case, failed = next((case, verdict) for case, verdict in verdicts if not verdict.passed)
     head = f"{sum(passed)} of {len(verdicts)} cases right; {case}: "
     messages = [head + failed.messages[0], *failed.messages[1:]] if failed.messages else [head]

@@ -115,14 +115,14 @@ def _rigidity_case(exercise, function, case):
 def check_rigidity(function):
     """Chapter 1/2: `function(D, grasped, k)` -> (P, G) rigidities, Eqs. 3-4."""
     exercise = "rigidity (Eqs. 3-4)"
-    verdicts = [
-        (case.description, _rigidity_case(exercise, function, case)) for case in _rigidity_cases()
-    ]
+    cases = _rigidity_cases()
+    verdicts = [(case.description, _rigidity_case(exercise, function, case)) for case in cases]
     return combine(
         exercise,
         verdicts,
         "w = exp(-k d) to the nearest grasped point, for every point and gripper",
         RIGIDITY_POINTS,
+        unscored=[case.description for case in cases if case.k == 0],  # every w is 1 there
     )
 
 

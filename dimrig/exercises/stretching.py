@@ -121,4 +121,5 @@ def check_stretching_correction(function):
         verdicts,
         "only pairs stretched past lambda are pulled, each half of v toward the other",
         STRETCHING_POINTS,
+        unscored=["nothing stretched"],  # no correction: doing nothing is right there
     )
