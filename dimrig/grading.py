@@ -25,7 +25,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from . import sandbox
+from . import gradescope, sandbox
 from .exercises.feedback import points_text
 from .figures import sweeps
 from .lifetime import child_environment
@@ -223,17 +223,24 @@ def _markdown(path, rows):
     return "\n".join(lines)
 
 
-def _gradescope(rows):
-    tests = [
-        dict(name=r["exercise"], score=r["points"], max_score=r["max_points"], output=r["feedback"])
-        for r in rows
-    ]
-    return {"tests": tests, "score": sum(float(r["points"]) for r in rows)}
+def _notebooks(paths):
+    """The notebooks named, a folder standing for every notebook below it (checkpoints left
+    out), in order."""
+    found = []
+    for path in map(Path, paths):
+        if path.is_dir():
+            below = sorted(path.rglob("*.ipynb"))
+            found += [p for p in below if ".ipynb_checkpoints" not in p.parts]
+        else:
+            found.append(path)
+    return found
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m dimrig grade", description=__doc__)
-    parser.add_argument("notebooks", nargs="+", metavar="NOTEBOOK")
+    parser.add_argument(
+        "notebooks", nargs="*", metavar="NOTEBOOK", help="notebooks, or folders of them"
+    )
     parser.add_argument("--out", default="grades.csv", help="the CSV of grades (grades.csv)")
     parser.add_argument("--feedback", metavar="DIR", help="one markdown page per submission")
     parser.add_argument("--timeout", type=float, default=10.0, help="seconds per answer (10)")
@@ -253,10 +260,30 @@ def main(argv=None):
         help="gradescope: also one NAME.results.json per submission, in the feedback DIR "
         "or else next to --out",
     )
+    parser.add_argument(
+        "--gradescope-results",
+        metavar="FILE",
+        help="one Gradescope results.json for all the notebooks given (one student's)",
+    )
+    parser.add_argument(
+        "--gradescope-autograder",
+        metavar="ZIP",
+        help="write Gradescope's autograder bundle (setup.sh, run_autograder, this dimrig) "
+        "and grade nothing",
+    )
     args = parser.parse_args(argv)
     if not args.timeout > 0 or (args.jobs is not None and args.jobs < 1):
         parser.error("--timeout must be > 0 and --jobs >= 1")
-    paths = [Path(p) for p in args.notebooks]
+    if args.gradescope_autograder:
+        try:
+            names = gradescope.write_autograder(args.gradescope_autograder)
+        except ValueError as error:
+            parser.error(str(error))
+        print(f"wrote {args.gradescope_autograder} ({len(names)} files)", file=sys.stderr)
+        return 0
+    paths = _notebooks(args.notebooks)
+    if not paths and not args.gradescope_results:
+        parser.error("give the notebooks to grade (or folders of them)")
     if not sandbox.available():
         print(sandbox.UNCONFINED, file=sys.stderr)
     try:
@@ -285,7 +312,9 @@ def main(argv=None):
             (pages / f"{stem}.md").write_text(_markdown(path, rows))
         if args.format == "gradescope":
             folder = pages or out.parent
-            (folder / f"{stem}.results.json").write_text(json.dumps(_gradescope(rows), indent=1))
+            gradescope.write_results(folder / f"{stem}.results.json", rows)
+    if args.gradescope_results:
+        gradescope.write_results(args.gradescope_results, [row for rows in graded for row in rows])
     total = sum(len(rows) for rows in graded)
     print(f"graded {len(paths)} submission(s), {total} row(s): {out}", file=sys.stderr)
     return 0

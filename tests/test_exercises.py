@@ -272,6 +272,24 @@ def test_an_answer_that_returns_the_library_function_is_told_to_write_its_own():
     assert dimrig.rigidity(np.zeros((1, 1)), [[0]], 1.0)[0, 0] == 1.0  # unblocked out here
 
 
+def test_the_rotation_block_taken_from_the_library_is_refused():
+    import dimrig
+    from dimrig import reference
+
+    def pose(R):
+        T = np.eye(4)
+        T[:3, :3] = R
+        return T
+
+    for answer in (
+        lambda R, r: dimrig.point_jacobian(pose(R), r)[:, 3:],
+        lambda R, r: reference.point_jacobian(pose(R), r)[:, 3:],
+        lambda R, r: dimrig.jacobian(r[None], pose(R)[None], [[0]], np.zeros((1, 1)), 0)[:, 3:],
+    ):
+        verdict = exercises.check_rotation_block(answer)
+        assert not verdict.passed and "write your own" in str(verdict), verdict
+
+
 def test_answers_that_hang_crash_or_return_junk_get_a_sentence_not_a_traceback():
     from dimrig.exercises import feedback
 

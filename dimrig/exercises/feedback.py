@@ -84,12 +84,24 @@ def forbidden():
     """The functions an answer may not call: the library's own versions of what the exercises
     ask for, and the teacher's solutions."""
     from .. import reference, scenes, stretching, tasks, tuning
-    from ..jacobian import rigidity, rigidity_unchecked
+    from ..jacobian import (
+        jacobian,
+        jacobian_unchecked,
+        point_jacobian,
+        point_jacobian_unchecked,
+        rigidity,
+        rigidity_unchecked,
+    )
     from . import solutions
 
     library = [
         rigidity,
         rigidity_unchecked,
+        jacobian,  # its rotation columns hold Eq. 6's block
+        jacobian_unchecked,
+        point_jacobian,
+        point_jacobian_unchecked,
+        reference.point_jacobian,
         stretching.stretching_correction,
         stretching.strain,
         stretching.StretchLimits.correction,
