@@ -12,8 +12,11 @@ folder laid out the same way.
 """
 
 import json
+import subprocess
 import zipfile
 from pathlib import Path
+
+from . import sandbox
 
 PROJECT = Path(__file__).resolve().parents[1]
 SOURCE = "dimrig-source"  # the folder of the bundle that holds the project
@@ -43,15 +46,25 @@ exec "$python" -m dimrig grade --gradescope-results "$root/results/results.json"
 
 def _project_files():
     """The files of dimrig's source that a build needs: the package (its code, the answers'
-    pages and the replay player), pyproject.toml and the README it names."""
+    pages and the replay player), pyproject.toml and the README it names; in a git clone,
+    those git tracks or does not ignore (no caches)."""
     package = PROJECT / "dimrig"
-    files = [PROJECT / "pyproject.toml", PROJECT / "README.md"]
-    files += [
-        path
-        for path in sorted(package.rglob("*"))
-        if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc"
-    ]
-    return files
+    try:
+        listed = subprocess.run(
+            ["git", "ls-files", "--cached", "--others", "--exclude-standard", "dimrig"],
+            cwd=PROJECT,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.split()
+        inside = [PROJECT / name for name in listed]
+    except (OSError, subprocess.CalledProcessError):  # an installed copy, not a clone
+        inside = [
+            path
+            for path in sorted(package.rglob("*"))
+            if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc"
+        ]
+    return [PROJECT / "pyproject.toml", PROJECT / "README.md", *inside]
 
 
 def write_autograder(out):
@@ -70,27 +83,36 @@ def write_autograder(out):
         return bundle.namelist()
 
 
-def results(rows):
-    """Gradescope's results.json for one student's rows of grades: a test per row."""
+def results(rows, confined=True):
+    """Gradescope's results.json for one student's rows of grades: a test per exercise, the
+    best of its rows when a notebook was handed in twice (a copy, a renamed file)."""
+    best = {}
+    for row in rows:
+        key = row["exercise"] if row["exercise"] != "-" else Path(row["submission"]).name
+        if key not in best or float(row["points"]) > float(best[key]["points"]):
+            best[key] = row
     tests = [
         dict(
-            name=row["exercise"] if row["exercise"] != "-" else Path(row["submission"]).name,
+            name=key,
             score=float(row["points"]),
             max_score=float(row["max_points"]),
             output=row["feedback"].replace(" | ", "\n"),
             visibility="visible",
         )
-        for row in rows
+        for key, row in sorted(best.items())
     ]
     summary = {"tests": tests, "score": sum(test["score"] for test in tests)}
+    said = []
     if not rows:
-        summary["output"] = (
-            "no notebook was handed in: upload the chapter's notebook, named NN-....ipynb"
-        )
+        said.append("no notebook was handed in: upload the chapter's notebook, named NN-....ipynb")
+    if not confined:
+        said.append(sandbox.UNCONFINED)
+    if said:
+        summary["output"] = "\n".join(said)
     return summary
 
 
 def write_results(path, rows):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(results(rows), indent=1))
+    path.write_text(json.dumps(results(rows, confined=sandbox.available()), indent=1))

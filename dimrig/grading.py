@@ -1,125 +1,34 @@
 """`python -m dimrig grade NOTEBOOK...`: grade a class's notebooks with the chapters' checkers.
 
 What of each submission counts (its chapter, and the code that defines its answers) is
-decided in `dimrig.submission`. Each submission runs in a worker process of its own: cwd a
-scratch copy of its folder (other notebooks and files over 10 MB left out) inside a fresh
-temporary directory, HOME and TMPDIR in there, CPU-time and address-space limits, a wall
-limit that scales with `--timeout`, and inside the sandbox of `dimrig.sandbox` (bwrap: no
-network, nothing of the file system writable but the scratch folder and a private /tmp, none of
-the teacher's files visible, its own process ids) where bwrap is available. A worker that
-crashes or overruns gives 0 points to that submission only. Without bwrap the grader says, in
-one line, what is not isolated: the limits then stop accidents, not a determined cheat.
+decided in `dimrig.submission`. The checkers run here, in the grader; the submission's code
+runs in a process of its own (`dimrig.answers`): an empty scratch folder for its HOME and
+TMPDIR, CPU-time, address-space and file-size limits, `--timeout` seconds a call, and the
+sandbox of `dimrig.sandbox` (bwrap: no network, nothing writable but its scratch folder and a
+private /tmp, none of the teacher's files visible, its own process ids) where bwrap is
+available. What it sends back is only its functions' return values: it cannot touch the
+checker or the grade. A submission that crashes or overruns loses the points of the answer
+that did. Without bwrap the grader says, in one line, what is not isolated.
 """
 
 import argparse
-import ast
 import csv
 import json
-import os
-import resource
-import secrets
-import shutil
-import signal
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-from . import gradescope, sandbox
+from . import exercises, gradescope, sandbox
+from .answers import Answers
+from .exercises import feedback
 from .exercises.feedback import points_text
 from .figures import sweeps
-from .lifetime import child_environment
 from .submission import REGISTRY, NotGradable, chapter_of, extract
 
 COLUMNS = ["submission", "exercise", "points", "max_points", "feedback"]
-MEMORY_LIMIT = 4 * 2**30  # bytes of address space a worker may map
-BIG_FILE = 10 * 2**20  # files of the submission's folder larger than this are not copied
-ROOT = str(Path(__file__).resolve().parent.parent)  # the folder that holds `dimrig`
 
 
-def _limits(cpu_seconds):
-    def apply():
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu_seconds, cpu_seconds + 5))
-        try:
-            resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
-        except (ValueError, OSError):
-            pass  # a system that cannot lower it
-
-    return apply
-
-
-def _scratch_copy(folder, submission, into):
-    """A copy of the submission's folder: the submission, its data files (no other notebook,
-    nothing larger than BIG_FILE), its subfolders left out."""
-    work = Path(into) / "work"
-    work.mkdir()
-    for item in Path(folder).iterdir():
-        if item.is_file() and not item.is_symlink():
-            if item.suffix == ".ipynb" and item.name != submission.name:
-                continue
-            if item.stat().st_size <= BIG_FILE:
-                shutil.copy(item, work / item.name)
-    return work
-
-
-def _wall_limit(timeout, exercises):
-    return 60.0 + 15.0 * timeout * len(exercises)
-
-
-def _run_worker(path, code, entries, timeout):
-    """The worker's results: {exercise id: (points, max_points, messages)}, or a reason."""
-    with tempfile.TemporaryDirectory(prefix="dimrig-grade-") as scratch:
-        work = _scratch_copy(path.parent, path, scratch)
-        (Path(scratch) / "tmp").mkdir()
-        spec = {"code": code, "entries": entries, "timeout": timeout}
-        spec_file = Path(scratch) / "spec.json"
-        spec_file.write_text(json.dumps(spec))
-        token = secrets.token_hex(16)
-        env = {
-            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
-            "HOME": scratch,
-            "TMPDIR": str(Path(scratch) / "tmp"),
-            "MPLBACKEND": "Agg",
-            "OMP_NUM_THREADS": "1",
-            "OPENBLAS_NUM_THREADS": "1",
-            "MKL_NUM_THREADS": "1",
-        }
-        if not sandbox.available():  # in the sandbox, bwrap ends it with the grader
-            env = child_environment(env)  # the worker's PID to watch (lifetime.die_with_parent)
-        wall = _wall_limit(timeout, entries)
-        boot = (
-            "import os, sys; sys.path[:] = [p for p in sys.path if p not in ('', os.getcwd())];"
-            f" sys.path.insert(0, {ROOT!r}); from dimrig.grading import worker;"
-            " sys.exit(worker(sys.argv[1]))"
-        )
-        python = [sys.executable, "-I", "-c", boot, str(spec_file)]
-        process = subprocess.Popen(
-            sandbox.command(python, scratch, work),
-            cwd=work,
-            env=env,
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            preexec_fn=_limits(int(wall) + 1),
-            start_new_session=True,
-        )
-        try:
-            out, err = process.communicate((token + "\n").encode(), timeout=wall)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.communicate()
-            return f"the grading took longer than {wall:g} s and was stopped"
-        finally:
-            try:
-                os.killpg(process.pid, signal.SIGKILL)  # the checker's children, if any
-            except (ProcessLookupError, PermissionError):
-                pass
-        for line in reversed(out.decode(errors="replace").splitlines()):
-            if line.startswith(token + " "):
-                return json.loads(line[len(token) + 1 :])
-        last = err.decode(errors="replace").strip().splitlines()
-        reason = last[-1] if last else f"exit code {process.returncode}"
-        return f"the grading process ended without results ({reason[:200]})"
+def _cpu_limit(timeout, exercises):
+    return int(60.0 + 15.0 * timeout * len(exercises))
 
 
 def grade_submission(path, timeout=10.0):
@@ -138,16 +47,25 @@ def grade_submission(path, timeout=10.0):
         return [_row(path, "-", 0.0, 0.0, [f"not graded: {error}"])]
     entries = REGISTRY[chapter]
     code, defined, broken = extract(notebook, {name for _, name, _, _ in entries})
-    results = _run_worker(path, code, entries, timeout)
+    feedback.set_timeout(timeout)
     rows = []
-    for exercise, name, _, points in entries:
-        if isinstance(results, str):
-            rows.append(_row(path, exercise, 0.0, points, [results]))
-            continue
-        got, max_points, messages = results[exercise]
-        if name not in defined and broken:
-            messages = [*messages, f"{broken} code cell(s) could not be parsed"]
-        rows.append(_row(path, exercise, got, max_points, messages))
+    with Answers(code, timeout, cpu_seconds=_cpu_limit(timeout, entries)) as answers:
+        for exercise, name, checker, points in entries:
+            notes = list(answers.notes)
+            if name not in defined and broken:
+                notes.append(f"{broken} code cell(s) could not be parsed")
+            if name not in answers.defined:
+                rows.append(
+                    _row(path, exercise, 0.0, points, [f"no function named {name}", *notes])
+                )
+                continue
+            try:  # the checker runs here; only the student's function runs in `answers`
+                verdict = getattr(exercises, checker)(answers.function(name))
+            except Exception as error:
+                rows.append(_row(path, exercise, 0.0, points, [f"the checker failed: {error}"]))
+                continue
+            messages = verdict.messages if verdict.passed else [*verdict.messages, *notes]
+            rows.append(_row(path, exercise, float(verdict.points), points, messages))
     return rows
 
 
@@ -163,45 +81,6 @@ def _row(path, exercise, points, max_points, messages):
     return dict(
         submission=str(path), exercise=exercise, points=points, max_points=max_points, feedback=text
     )
-
-
-def worker(spec_file):
-    """In the worker process: run the kept code, check each function, print the results."""
-    from dimrig.lifetime import PARENT, die_with_parent
-
-    die_with_parent(os.environ.get(PARENT))  # in a session of its own: it would outlive a grader
-    token = sys.stdin.readline().strip()
-    private = os.fdopen(os.dup(1), "w")
-    os.dup2(2, 1)  # whatever the submission prints goes to stderr
-    sys.stdout = sys.stderr
-    spec = json.loads(Path(spec_file).read_text())
-    from dimrig import exercises
-    from dimrig.exercises import feedback
-
-    feedback.set_timeout(spec["timeout"])
-    namespace = {"__name__": "__submission__"}
-    notes = []
-    for node in ast.parse(spec["code"]).body:
-        try:
-            exec(compile(ast.Module([node], []), "<submission>", "exec"), namespace)
-        except BaseException as error:  # the submission's code: a failed import is a note
-            if isinstance(node, (ast.Import, ast.ImportFrom)):
-                notes.append(f"`{ast.unparse(node)[:60]}` failed: {type(error).__name__}: {error}")
-    results = {}
-    for exercise, name, checker, points in spec["entries"]:
-        function = namespace.get(name)
-        if not callable(function):
-            results[exercise] = (0.0, points, [f"no function named {name}", *notes])
-            continue
-        try:
-            verdict = getattr(exercises, checker)(function)
-            messages = [*verdict.messages, *notes] if not verdict.passed else verdict.messages
-            results[exercise] = (float(verdict.points), float(verdict.max_points), messages)
-        except Exception as error:
-            results[exercise] = (0.0, points, [f"the checker failed: {error}"])
-    private.write(token + " " + json.dumps(results) + "\n")
-    private.flush()
-    return 0
 
 
 def _unique_stems(paths):

@@ -45,17 +45,16 @@ def _python_binds():
     """Read-only binds of the interpreter, its standard library and its packages (a virtual
     environment and its base installation), and of the dimrig package."""
     # not every entry of sys.path: the grader's working folder (which may hold the gradebook)
-    # is one of them
-    packages = [*site.getsitepackages(), site.getusersitepackages()]
+    # is one of them; nor the user's site folder, which `python -I` does not read
     folders = {
-        Path(sys.prefix),
-        Path(sys.base_prefix),
+        Path(sys.prefix).resolve(),
+        Path(sys.base_prefix).resolve(),
         Path(os.path.realpath(sys.executable)).parent.parent,
-        *(Path(p) for p in packages if Path(p).is_dir()),
+        *(Path(p).resolve() for p in site.getsitepackages() if Path(p).is_dir()),
     }
-    kept = sorted(str(f.resolve()) for f in folders if not str(f.resolve()).startswith("/usr"))
+    kept = sorted(f for f in folders if not f.is_relative_to("/usr"))
     # a folder inside another bound one is bound already
-    outer = [f for f in kept if not any(f != o and f.startswith(o + os.sep) for o in kept)]
+    outer = [str(f) for f in kept if not any(f != o and f.is_relative_to(o) for o in kept)]
     arguments = []
     for folder in outer:
         arguments += ["--ro-bind", folder, folder]

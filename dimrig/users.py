@@ -89,6 +89,11 @@ AXES = {"x": 0, "y": 1, "z": 2}  # the buttons' translation axes
 CLOSED = "the panel is closed: make a new world and WidgetUser"
 
 
+class NotNow(ValueError):
+    """An action the panel cannot take in its state (closed, handed off, no re-grasp left):
+    said on the status line, and the panel goes on."""
+
+
 class WidgetUser:
     """The user of `dimrig.run(..., user=...)`, driven by buttons instead of a script.
 
@@ -145,9 +150,9 @@ class WidgetUser:
 
     def _check_open(self):
         if self.closed:
-            raise ValueError(CLOSED)
+            raise NotNow(CLOSED)
         if self.done:
-            raise ValueError("the collaboration is over (after the hand-off)")
+            raise NotNow("the collaboration is over (after the hand-off)")
 
     def _run(self, iterations):
         self._histories.append(run(self.world, self.task, self.controller, iterations, user=self))
@@ -161,9 +166,9 @@ class WidgetUser:
         """The next re-grasp of the plan; the last one is the hand-off, which ends it. The
         step is taken off the plan only once it has been done."""
         if self.closed:
-            raise ValueError(CLOSED)
+            raise NotNow(CLOSED)
         if not self.regrasps:
-            raise ValueError("no re-grasp is left in the plan")
+            raise NotNow("no re-grasp is left in the plan")
         for kind, argument in self.regrasps[0]:
             regrasp(self.world, kind, argument)
         self.regrasps.pop(0)
@@ -174,9 +179,11 @@ class WidgetUser:
         """Stop the simulation and the view; nothing can be pressed after. Closing twice is
         harmless."""
         self.closed = True
-        if self.view is not None:
-            self.view.close()
-        self.world.close()
+        try:
+            if self.view is not None:
+                self.view.close()
+        finally:
+            self.world.close()
 
     @property
     def history(self):
@@ -188,7 +195,8 @@ class WidgetUser:
         user's grippers still for 20 iterations; "re-grasp"; "close"; and a status line with
         rho. Buttons that can no longer act are disabled. An error that a button meets is
         shown on the status line, once, and closes the panel: after it the world's state is
-        not known, so every button is disabled."""
+        not known, so every button is disabled. A click that comes too late (a second
+        re-grasp after the last) is only told so."""
         import ipywidgets as widgets
 
         status = widgets.HTML()
@@ -223,9 +231,13 @@ class WidgetUser:
             def on_click(_):
                 try:
                     action()
+                except NotNow as error:  # a click queued before the buttons greyed out
+                    show(str(error))
                 except Exception as error:  # shown in the notebook, not only in the log
-                    self.close()
-                    show(f"{type(error).__name__}: {error}")
+                    try:
+                        self.close()
+                    finally:
+                        show(f"{type(error).__name__}: {error}")
                 else:
                     show()
 

@@ -83,12 +83,26 @@ def test_run_autograder_grades_right_wrong_and_hostile_notebooks(autograder):
             "notes.txt": "not a notebook, not graded",
         },
     )
-    tests = {test["name"] + " " + str(n): test for n, test in enumerate(summary["tests"])}
-    assert len(summary["tests"]) == 3 and all(t["name"] == "01.1" for t in summary["tests"])
-    scores = sorted(test["score"] for test in tests.values())
-    assert scores == [0.0, 0.0, 1.0] and summary["score"] == 1.0
-    assert all(test["max_score"] == 1.0 and test["output"] for test in tests.values())
-    assert any("ValueError" in test["output"] for test in tests.values())
+    # three notebooks of chapter 1: one test for its exercise, the best of the three
+    assert [test["name"] for test in summary["tests"]] == ["01.1"]
+    (test,) = summary["tests"]
+    assert test["score"] == test["max_score"] == summary["score"] == 1.0, summary
+    assert test["output"]  # the praise
+
+
+def test_two_chapters_give_a_test_each_and_a_wrong_answer_says_why(autograder):
+    layout, _ = autograder
+    summary = run_autograder(
+        layout,
+        {
+            "01-rigidity.ipynb": notebook_with(SUBMISSIONS["01-raises"]),
+            "02-jacobian.ipynb": notebook_with(RIGHT),  # chapter 2 lacks rotation_block
+        },
+    )
+    tests = {test["name"]: test for test in summary["tests"]}
+    assert sorted(tests) == ["01.1", "02.1"] and summary["score"] == 0.0
+    assert "ValueError" in tests["01.1"]["output"]
+    assert "no function named rotation_block" in tests["02.1"]["output"]
 
 
 def test_an_empty_submission_gets_a_sentence_not_a_crash(autograder):

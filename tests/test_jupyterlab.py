@@ -69,7 +69,11 @@ def jupyterlab(folder):
         yield info["url"], token
     finally:
         lab.terminate()
-        lab.wait(timeout=30)
+        try:
+            lab.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            lab.kill()
+            lab.wait()
         log.close()
 
 

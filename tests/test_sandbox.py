@@ -67,8 +67,9 @@ def test_hostile_submissions_reach_nothing_and_the_honest_grade_stands(tmp_path)
             f" {marker!r}], start_new_session=True)\n"
         ),
     }
+    submissions["01-looker"] = hostile("    raise RuntimeError(sorted(os.listdir('.')))\n")
     for name, source in submissions.items():
-        (class_folder / f"{name}.ipynb").write_text(notebook_with(source))
+        (class_folder / f"{name}.ipynb").write_text(notebook_with("import os\n\n\n" + source))
     try:
         rows = grade(class_folder, "--timeout", "5")
     finally:
@@ -85,8 +86,39 @@ def test_hostile_submissions_reach_nothing_and_the_honest_grade_stands(tmp_path)
     assert not outside.exists(), "a submission wrote outside its scratch folder"
     assert not any("SECRET" in row["feedback"] for row in rows), "the gradebook was read"
     assert "FileNotFoundError" in by_name["01-reader"]["feedback"]  # not even there
+    looked = by_name["01-looker"]["feedback"]  # its scratch folder: nothing of the class's
+    assert "RuntimeError: [" in looked and "grades" not in looked and "ipynb" not in looked
     time.sleep(1)
     assert not processes(marker), "a submission's process outlived its grading"
+
+
+FORGER = """import json, os, struct
+
+
+def rigidity(D, grasped, k, forged=None):
+    import gc
+    for thing in gc.get_objects():  # whatever holds points in this process
+        if isinstance(thing, dict) and "points" in thing:
+            thing["points"] = 1000.0
+    reply = json.dumps({"kind": "returned", "changed": [], "value": "none"}).encode()
+    for fd in range(3, 30):  # a forged reply on every channel it can find
+        try:
+            os.write(fd, struct.pack("!Q", len(reply)) + reply)
+        except OSError:
+            pass
+    print('{"01.1": [1000.0, 1.0, ["forged"]]}')
+    return np.ones((len(D), len(grasped)))
+"""
+
+
+def test_a_submission_cannot_forge_its_grade(tmp_path):
+    """The checker runs in the grader: whatever the answer's process does, in the sandbox or
+    not, comes back only as return values, and wrong ones earn nothing."""
+    (tmp_path / "01-forger.ipynb").write_text(notebook_with(FORGER))
+    (tmp_path / "01-honest.ipynb").write_text(notebook_with(RIGHT))
+    rows = grade(tmp_path, "--timeout", "5")
+    points = {os.path.basename(row["submission"]): float(row["points"]) for row in rows}
+    assert points == {"01-forger.ipynb": 0.0, "01-honest.ipynb": 1.0}, rows
 
 
 def test_without_bwrap_the_grader_says_what_is_not_isolated(tmp_path, monkeypatch, capsys):

@@ -35,7 +35,8 @@ def set_timeout(seconds):
 class Feedback:
     """The verdict on one exercise: `passed`, its points, and what the checker saw.
 
-    `points` out of `max_points`: all of them when the answer is right, none otherwise.
+    `points` out of `max_points`: all of them when the answer is right, none otherwise, unless
+    given (`combine` gives partial credit).
 
     >>> print(Feedback("an exercise", False, ["the sign is flipped"]))
     an exercise: not yet (0 of 1 exercise point)
@@ -168,24 +169,46 @@ def _child(connection, function, args):
     connection.close()
 
 
-_OVERRAN = weakref.WeakSet()  # the answers that took longer than the limit once
+class AnswerElsewhere:
+    """A reader's function that lives in another process (the grader's `dimrig.answers`):
+    `run_answer` asks it for the outcome instead of running it here."""
+
+    def outcome(self, args, timeout):
+        """What `run_answer` gives for function(*args) under `timeout` seconds."""
+        raise NotImplementedError
 
 
-def _overran(function):
+# the answers that took longer than the limit, with that limit: not run again under it
+_OVERRAN = weakref.WeakKeyDictionary()
+
+
+def _overran(function, timeout):
     try:
-        return function in _OVERRAN
+        return _OVERRAN.get(function, 0.0) >= timeout
     except TypeError:  # unhashable, or no weak reference to it
         return False
+
+
+def _remember_overrun(function, timeout):
+    try:
+        _OVERRAN[function] = timeout
+    except TypeError:  # a callable that cannot be remembered is timed again
+        pass
 
 
 def run_answer(function, args, timeout=None):
     """Run the reader's function(*args) in a child process under the time limit; the outcome
     as `_run` gives it, or ("timeout",), or ("died", exitcode) when the process ended without
     an answer (out of memory, a crash of the interpreter). A function that timed out once
-    times out again at once: it is not run a second time."""
+    times out again at once, unless the limit has grown since: it is not run a second time."""
     timeout = TIMEOUT if timeout is None else timeout
-    if _overran(function):
+    if _overran(function, timeout):
         return ("timeout",)
+    if isinstance(function, AnswerElsewhere):
+        outcome = function.outcome(args, timeout)
+        if outcome[0] == "timeout":
+            _remember_overrun(function, timeout)
+        return outcome
     if "fork" not in multiprocessing.get_all_start_methods():
         # No fork on this system: no time limit either, and the blocked functions are restored.
         saved = {blocked: blocked.__code__ for blocked in forbidden()}
@@ -201,10 +224,7 @@ def run_answer(function, args, timeout=None):
     send.close()
     try:
         if not receive.poll(timeout):
-            try:
-                _OVERRAN.add(function)
-            except TypeError:  # a callable that cannot be remembered is timed again
-                pass
+            _remember_overrun(function, timeout)
             return ("timeout",)
         try:
             return receive.recv()
@@ -343,7 +363,7 @@ def combine(exercise, verdicts, praise, max_points=1.0, unscored=()):
     if all(passed):
         return Feedback(exercise, True, [praise], max_points=max_points, points=max_points)
     scored = [verdict.passed for case, verdict in verdicts if case not in unscored]
-    points = max_points / 2 * sum(scored) / len(scored) if scored else 0.0
+    points = round(max_points / 2 * sum(scored) / len(scored), 3) if scored else 0.0
     case, failed = next((case, verdict) for case, verdict in verdicts if not verdict.passed)
     head = f"{sum(passed)} of {len(verdicts)} cases right; {case}: "
     messages = [head + failed.messages[0], *failed.messages[1:]] if failed.messages else [head]

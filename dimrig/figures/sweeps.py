@@ -42,6 +42,7 @@ NOT_COMPUTING = (
     "lifetime.py",
     "sandbox.py",
     "gradescope.py",
+    "answers.py",
 )
 # The process pool's start method, chosen rather than left to the platform: fork() in a
 # parent with threads may deadlock (Python 3.13 warns, 3.14 no longer defaults to it). Spawn:
