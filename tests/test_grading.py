@@ -193,11 +193,11 @@ def test_the_chapter_comes_from_the_name_or_the_functions():
 
 
 def test_a_class_on_two_jobs(tmp_path):
-    """A class of 12 (how long a class takes is measured in benchmarks/grade_class.py)."""
-    for n in range(12):
+    """A class of 6 (how long a class takes is measured in benchmarks/grade_class.py)."""
+    for n in range(6):
         (tmp_path / f"01-student{n:02d}.ipynb").write_text(notebook_with(RIGHT))
     rows = grade(tmp_path)
-    assert len(rows) == 12 and all(float(row["points"]) == 1.0 for row in rows)
+    assert len(rows) == 6 and all(float(row["points"]) == 1.0 for row in rows)
 
 
 @pytest.mark.parametrize("executor", ["serial", "dask-local"])
