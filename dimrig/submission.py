@@ -18,16 +18,25 @@ from pathlib import Path
 # chapter -> [(exercise id, the function the reader defines, its checker, its points)]
 REGISTRY = {
     1: [("01.1", "rigidity", "check_rigidity", 1.0)],
-    2: [("02.1", "rotation_block", "check_rotation_block", 1.0)],
+    2: [
+        ("02.1", "rotation_block", "check_rotation_block", 1.0),
+        ("02.5", "point_velocity", "check_point_velocity", 1.0),
+    ],
     3: [("03.1", "stretching_correction", "check_stretching_correction", 3.0)],
     4: [("04.1", "null_space_projector", "check_null_space_projector", 1.0)],
-    5: [("05.1", "coverage_desired", "check_coverage_desired", 2.0)],
+    5: [
+        ("05.1", "coverage_desired", "check_coverage_desired", 2.0),
+        ("05.5", "clamp_by_hand", "check_clamp_step", 1.0),
+    ],
     6: [("06.1", "cylinder_targets_by_hand", "check_cylinder_targets", 2.0)],
     7: [("07.1", "table_targets_by_hand", "check_table_targets", 2.0)],
     8: [("08.1", "reflection", "check_reflection", 2.0)],
     9: [("09.1", "strain_by_hand", "check_strain", 3.0)],
     10: [("10.1", "ucb1_index", "check_ucb1_normal_index", 2.0)],
-    11: [("11.1", "finite_difference_column", "check_finite_difference_column", 1.0)],
+    11: [
+        ("11.1", "finite_difference_column", "check_finite_difference_column", 1.0),
+        ("11.5", "central_difference_column", "check_central_difference_column", 1.0),
+    ],
     12: [("12.1", "chained_jacobian", "check_chained_jacobian", 1.0)],
     13: [("13.1", "broyden_update", "check_broyden_update", 2.0)],
 }

@@ -198,6 +198,42 @@ BROYDEN_WRONG = [
 ]
 
 
+VELOCITY_WRONG = [
+    (lambda T, p, t: t[:3] + np.cross(p - T[:3, 3], T[:3, :3] @ t[3:]), "sign flipped"),
+    (lambda T, p, t: t[:3] + np.cross(t[3:], p - T[:3, 3]), "own axes"),
+    (lambda T, p, t: t[:3] + np.cross(T[:3, :3] @ t[3:], p), "lever arm runs"),
+    (lambda T, p, t: t[3:] + np.cross(T[:3, :3] @ t[:3], p - T[:3, 3]), "halves are swapped"),
+    (lambda T, p, t: np.array(t[:3]), "turns too"),
+    (lambda T, p, t: t[:3] + np.cross(T[:3, :3].T @ t[3:], p - T[:3, 3]), "not v + (R w)"),
+    (lambda T, p, t: np.cross(T[:3, :3] @ t[3:], p - T[:3, 3]), "not v + (R w)"),
+]
+
+
+def clamp_per_gripper(qdot, alpha):
+    rows = np.atleast_2d(qdot)
+    lengths = np.linalg.norm(rows, axis=1, keepdims=True)
+    return (rows * np.minimum(1.0, alpha / lengths)).reshape(np.shape(qdot))
+
+
+CLAMP_WRONG = [
+    (lambda q, a: np.clip(q, -a, a), "on its own"),
+    (lambda q, a: q * a / np.linalg.norm(q), "under the cap is left"),
+    (clamp_per_gripper, "each gripper's twist"),
+    (lambda q, a: q / np.linalg.norm(q), "not to length 1"),
+    (lambda q, a: a * q, "divide by |qdot|"),
+    (lambda q, a: q * min(1.0, a / np.abs(q).sum()), "scaled down to length alpha"),
+]
+
+CENTRAL_WRONG = [
+    (lambda plus, minus, h: ((plus - minus) / h).ravel(), "the two nudges are 2h apart"),
+    (lambda plus, minus, h: ((minus - plus) / (2 * h)).ravel(), "sign is flipped"),
+    (lambda plus, minus, h: ((plus - minus) / (2 * h)).T.ravel(), "point by point"),
+    (lambda plus, minus, h: ((plus - minus) / 2).ravel(), "span between"),
+    (lambda plus, minus, h: (plus - minus) / (2 * h), "has shape"),
+    (lambda plus, minus, h: (plus / h).ravel(), "not the difference"),
+]
+
+
 BANK = [
     (exercises.check_cylinder_targets, S.cylinder_targets, CYLINDER_WRONG),
     (exercises.check_table_targets, table, TABLE_WRONG),
@@ -207,6 +243,9 @@ BANK = [
     (exercises.check_finite_difference_column, S.finite_difference_column, COLUMN_WRONG),
     (exercises.check_chained_jacobian, S.chained_jacobian, CHAIN_WRONG),
     (exercises.check_broyden_update, S.broyden_update, BROYDEN_WRONG),
+    (exercises.check_point_velocity, S.point_velocity, VELOCITY_WRONG),
+    (exercises.check_clamp_step, S.clamp_step, CLAMP_WRONG),
+    (exercises.check_central_difference_column, S.central_difference_column, CENTRAL_WRONG),
 ]
 IDS = [check.__name__ for check, _, _ in BANK]
 

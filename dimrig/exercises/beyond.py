@@ -210,3 +210,61 @@ def _one_chain(exercise, function, J_object, J_arm):
             "velocities to the points' motion"
         ],
     )
+
+
+CENTRAL_POINTS = 1.0  # two nudges, one difference, over the span between them
+
+
+def _central_states():
+    """(after_plus, after_minus, h, what the case is): the points after +h and -h."""
+    rng = np.random.default_rng(13)
+    cases = []
+    for count in (4, 3, 9):
+        h = float(rng.uniform(1e-4, 1e-2))
+        still = rng.normal(size=(count, 3))
+        rate = rng.normal(size=(count, 3))
+        bend = rng.normal(scale=0.1, size=(count, 3))
+        plus, minus = still + h * rate + h**2 * bend, still - h * rate + h**2 * bend
+        cases.append((plus, minus, h, f"{count} points, h = {h:.2g}"))
+    return cases
+
+
+def check_central_difference_column(function):
+    """Chapter 11: `function(after_plus, after_minus, h)` -> column j of the finite-difference
+    Jacobian by the central difference: (p(h e_j) - p(-h e_j)) / 2h, laid out point by point."""
+    exercise = "a central-difference column (chapter 11)"
+    verdicts = [
+        (case, _one_central(exercise, function, plus, minus, h))
+        for plus, minus, h, case in _central_states()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "(p(h e_j) - p(-h e_j)) / 2h, rows 3i..3i+2 for point i",
+        CENTRAL_POINTS,
+    )
+
+
+def _one_central(exercise, function, plus, minus, h):
+    expected = ((plus - minus) / (2 * h)).ravel()
+    done, result = grade(exercise, function, (plus, minus, h), expected, "right", "3P rows")
+    if done is not None:
+        return done
+    diagnoses = [
+        (
+            ((plus - minus) / h).ravel(),
+            "divide by 2h: the two nudges are 2h apart",
+        ),
+        (((minus - plus) / (2 * h)).ravel(), "the sign is flipped: the +h points less the -h"),
+        (
+            ((plus - minus) / (2 * h)).T.ravel(),
+            "the layout is point by point, x y z of point 0 first (rows 3i..3i+2 are point i): "
+            "ravel the (P, 3) array as it is, not its transpose",
+        ),
+        (((plus - minus) / 2).ravel(), "divide by 2h, the span between the two nudges"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(
+        exercise, False, ["that is not the difference of the two states over the 2h between them"]
+    )

@@ -84,7 +84,7 @@ def _out_of_order(*args, **kwargs):
 def forbidden():
     """The functions an answer may not call: the library's own versions of what the exercises
     ask for, and the teacher's solutions."""
-    from .. import reference, scenes, stretching, tasks, tuning
+    from .. import reference, scenes, solve, stretching, tasks, tuning
     from ..jacobian import (
         jacobian,
         jacobian_unchecked,
@@ -103,6 +103,8 @@ def forbidden():
         point_jacobian,
         point_jacobian_unchecked,
         reference.point_jacobian,
+        solve.clamp_step,
+        solve.clamp_step_unchecked,
         stretching.stretching_correction,
         stretching.strain,
         stretching.StretchLimits.correction,

@@ -196,3 +196,74 @@ def check_coverage_desired(function):
         "each point is pulled by the sum of its uncovered targets",
         COVERAGE_POINTS,
     )
+
+
+CLAMP_POINTS = 1.0  # Algorithm 3, lines 16-18: one norm over the whole command, one scaling
+
+
+def _clamp_cases():
+    """(description, qdot, alpha): commands over and under the cap, flat and (G, 6)."""
+    rng = np.random.default_rng(16)
+    over = rng.normal(size=12)
+    one_gripper = np.array([0.05, 0.001, 0.0, 0.002, 0.0, 0.01])
+    two_grippers = rng.normal(scale=0.01, size=(2, 6))
+    return [
+        (
+            "two grippers' command, three times the cap",
+            3 * 0.01 * over / np.linalg.norm(over),
+            0.01,
+        ),
+        ("one gripper, one component far over the cap", one_gripper, 0.01),
+        ("a (2, 6) array of twists over the cap", two_grippers, 0.005),
+        ("a command under the cap", 0.5 * 0.01 * over / np.linalg.norm(over), 0.01),
+    ]
+
+
+def _clamp_case(exercise, function, qdot, alpha):
+    length = np.linalg.norm(qdot)
+    expected = qdot * alpha / length if length > alpha else qdot
+    done, result = grade(exercise, function, (qdot, alpha), expected, "right", "")
+    if done is not None:
+        return done
+    rows = np.atleast_2d(qdot)
+    per_row = np.linalg.norm(rows, axis=1, keepdims=True)
+    diagnoses = [
+        (
+            np.clip(qdot, -alpha, alpha),
+            "you capped each component on its own; Algorithm 3 scales the whole command by one "
+            "norm, so that its direction is kept",
+        ),
+        (
+            qdot * alpha / length,
+            "a command under the cap is left as it is: scale only when |qdot| > alpha",
+        ),
+        (
+            (rows * np.minimum(1.0, alpha / per_row)).reshape(qdot.shape),
+            "you capped each gripper's twist on its own; the norm is over the whole command, "
+            "all grippers together",
+        ),
+        (qdot / length, "scale to length alpha, not to length 1: alpha qdot / |qdot|"),
+        (alpha * qdot, "divide by |qdot|: alpha qdot / |qdot| has length alpha"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(
+        exercise, False, ["that is not qdot scaled down to length alpha when it is longer"]
+    )
+
+
+def check_clamp_step(function):
+    """Chapter 5: `function(qdot, alpha)` -> the command capped as Algorithm 3 does (lines
+    16-18): if |qdot| > alpha then alpha qdot / |qdot|, else qdot, over the whole command."""
+    exercise = "the step clamp (Algorithm 3, lines 16-18)"
+    verdicts = [
+        (description, _clamp_case(exercise, function, qdot, alpha))
+        for description, qdot, alpha in _clamp_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "one norm over the whole command, scaled down to alpha only when longer",
+        CLAMP_POINTS,
+        unscored=["a command under the cap"],  # returning qdot untouched is right there
+    )

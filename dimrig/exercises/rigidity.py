@@ -185,3 +185,89 @@ def check_rotation_block(function):
     return combine(
         exercise, verdicts, "column n is R[:, n] x r, as Eq. 6 writes", ROTATION_BLOCK_POINTS
     )
+
+
+POINT_VELOCITY_POINTS = 1.0  # Eq. 5's rigid motion: a translation plus a turn about the gripper
+
+
+def _velocity_cases():
+    """The cases an answer is tried on: description, gripper pose, point, twist."""
+    rng = np.random.default_rng(5)
+    cases = [
+        (
+            f"random pose, point and twist {n + 1}",
+            pose_from(rng.normal(size=3), rng.uniform(-0.5, 0.5, size=3)),
+            rng.uniform(-0.5, 0.5, size=3),
+            rng.normal(size=6),
+        )
+        for n in range(3)
+    ]
+    cases.append(
+        (
+            "a turn about z, the gripper at x = 0.2",
+            pose_from([0, 0, 0.7], [0.2, 0, 0]),
+            np.array([0.2, 0.3, 0.0]),
+            np.array([0, 0, 0, 0, 0, 1.0]),
+        )
+    )
+    cases.append(
+        (
+            "a pure translation",
+            pose_from([0.4, 0.1, -0.3], [0.1, 0.1, 0.1]),
+            np.array([0.3, -0.2, 0.1]),
+            np.array([0.01, -0.02, 0.03, 0, 0, 0]),
+        )
+    )
+    return cases
+
+
+def _velocity_case(exercise, function, T, point, twist):
+    R, t, v, w = T[:3, :3], T[:3, 3], twist[:3], twist[3:]
+    expected = v + np.cross(R @ w, point - t)
+    done, result = grade(exercise, function, (T, point, twist), expected, "right")
+    if done is not None:
+        return done
+    diagnoses = [
+        (
+            v + np.cross(point - t, R @ w),
+            "the turn's part has its sign flipped: it is (R w) x (p - t), the angular velocity "
+            "crossed with the lever arm, in that order",
+        ),
+        (
+            v + np.cross(w, point - t),
+            "w is the angular velocity about the gripper's own axes: turn it into the world "
+            "frame first (R w)",
+        ),
+        (
+            v + np.cross(R @ w, point),
+            "the lever arm runs from the gripper's origin t to the point: p - t, not p",
+        ),
+        (
+            w + np.cross(R @ v, point - t),
+            "the twist's halves are swapped: its first three numbers are the translation v, "
+            "its last three the angular velocity w",
+        ),
+        (v, "the gripper turns too: add (R w) x (p - t) to v"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(
+        exercise, False, ["that is not v + (R w) x (p - t), the velocity of a point held rigidly"]
+    )
+
+
+def check_point_velocity(function):
+    """Chapter 2: `function(gripper_pose, point, twist)` -> (3,), the velocity of a point
+    fixed to the gripper under the twist (v, w): v + (R w) x (p - t), Eq. 5 with w = 1."""
+    exercise = "the velocity of a point held rigidly (Eq. 5)"
+    verdicts = [
+        (description, _velocity_case(exercise, function, T, point, twist))
+        for description, T, point, twist in _velocity_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "v + (R w) x (p - t): the gripper's translation plus its turn about its own origin",
+        POINT_VELOCITY_POINTS,
+        unscored=["a pure translation"],  # leaving the turn out is right there
+    )

@@ -88,3 +88,17 @@ def chained_jacobian(J_object, J_arm):
 
 def broyden_update(J, dq, dP, learning_rate):
     return J + learning_rate * np.outer(dP - J @ dq, dq) / (dq @ dq)
+
+
+def point_velocity(gripper_pose, point, twist):
+    R, t = gripper_pose[:3, :3], gripper_pose[:3, 3]
+    return twist[:3] + np.cross(R @ twist[3:], point - t)
+
+
+def clamp_step(qdot, alpha):
+    length = np.linalg.norm(qdot)
+    return qdot * alpha / length if length > alpha else qdot
+
+
+def central_difference_column(after_plus, after_minus, h):
+    return ((after_plus - after_minus) / (2 * h)).ravel()
