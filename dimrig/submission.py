@@ -17,12 +17,18 @@ from pathlib import Path
 
 # chapter -> [(exercise id, the function the reader defines, its checker, its points)]
 REGISTRY = {
-    1: [("01.1", "rigidity", "check_rigidity", 1.0)],
+    1: [
+        ("01.1", "rigidity", "check_rigidity", 1.0),
+        ("01.5", "geodesic_by_hand", "check_geodesic_distances", 1.0),
+    ],
     2: [
         ("02.1", "rotation_block", "check_rotation_block", 1.0),
         ("02.5", "point_velocity", "check_point_velocity", 1.0),
     ],
-    3: [("03.1", "stretching_correction", "check_stretching_correction", 3.0)],
+    3: [
+        ("03.1", "stretching_correction", "check_stretching_correction", 3.0),
+        ("03.5", "stretched_pairs", "check_stretched_pairs", 1.0),
+    ],
     4: [("04.1", "null_space_projector", "check_null_space_projector", 1.0)],
     5: [
         ("05.1", "coverage_desired", "check_coverage_desired", 2.0),
@@ -37,7 +43,10 @@ REGISTRY = {
         ("11.1", "finite_difference_column", "check_finite_difference_column", 1.0),
         ("11.5", "central_difference_column", "check_central_difference_column", 1.0),
     ],
-    12: [("12.1", "chained_jacobian", "check_chained_jacobian", 1.0)],
+    12: [
+        ("12.1", "chained_jacobian", "check_chained_jacobian", 1.0),
+        ("12.5", "damped_least_squares", "check_damped_least_squares", 1.0),
+    ],
     13: [("13.1", "broyden_update", "check_broyden_update", 2.0)],
 }
 

@@ -234,6 +234,79 @@ CENTRAL_WRONG = [
 ]
 
 
+def straight_line(rest, edges):
+    return np.linalg.norm(rest[:, None] - rest[None], axis=2)
+
+
+def _hops(count, edges):
+    unit = np.full((count, count), np.inf)
+    np.fill_diagonal(unit, 0.0)
+    for i, j in edges:
+        unit[i, j] = unit[j, i] = 1.0
+    for k in range(count):
+        unit = np.minimum(unit, unit[:, [k]] + unit[[k], :])
+    return unit
+
+
+def direct_edges_only(rest, edges):
+    D = np.full((len(rest), len(rest)), np.inf)
+    np.fill_diagonal(D, 0.0)
+    for i, j in edges:
+        D[i, j] = D[j, i] = np.linalg.norm(rest[i] - rest[j])
+    return D
+
+
+def one_way(rest, edges):
+    return np.triu(S.geodesic_distances(rest, edges))
+
+
+GEODESIC_WRONG = [
+    (straight_line, "straight-line distances"),
+    (lambda rest, edges: _hops(len(rest), edges), "counted the edges"),
+    (direct_edges_only, "are inf"),
+    (one_way, "symmetric"),
+    (lambda rest, edges: S.geodesic_distances(rest, edges) + 1e-3, "diagonal"),
+    (lambda rest, edges: 2 * S.geodesic_distances(rest, edges), "is off by"),
+]
+
+
+def pairs_where(fires, neighbours=False):
+    def answer(points, D, lam):
+        found = []
+        for i in range(len(points)):
+            for j in range(i + 1, len(points)):
+                if neighbours and j != i + 1:
+                    continue
+                if fires(np.linalg.norm(points[j] - points[i]) - D[i, j], lam):
+                    found.append((i, j))
+        return np.array(found, dtype=int).reshape(-1, 2)
+
+    return answer
+
+
+PAIRS_WRONG = [
+    (pairs_where(lambda excess, lam: excess - lam < 0), "as printed"),
+    (pairs_where(lambda excess, lam: abs(excess) > lam), "squeezed pairs"),
+    (pairs_where(lambda excess, lam: excess > lam, neighbours=True), "neighbouring points"),
+    (
+        lambda p, D, lam: np.r_[
+            S.stretched_pairs(p, D, lam), S.stretched_pairs(p, D, lam)[:, ::-1]
+        ],
+        "each pair once",
+    ),
+    (pairs_where(lambda excess, lam: excess > 0), "less than lambda are allowed"),
+    (lambda p, D, lam: S.stretched_pairs(p, D, lam)[:1], "pairs listed"),
+]
+
+DAMPED_WRONG = [
+    (lambda J, dx, d: np.linalg.pinv(J) @ dx, "damping is missing"),
+    (lambda J, dx, d: J.T @ np.linalg.solve(J @ J.T + d * np.eye(len(J)), dx), "square the"),
+    (lambda J, dx, d: J.T @ dx, "J^T alone"),
+    (lambda J, dx, d: J.T @ np.linalg.solve(J @ J.T + d**2 * np.eye(len(J)), dx) * 2, "not J^T"),
+    (lambda J, dx, d: np.linalg.solve(J @ J.T + d**2 * np.eye(len(J)), dx), "has shape"),
+]
+
+
 BANK = [
     (exercises.check_cylinder_targets, S.cylinder_targets, CYLINDER_WRONG),
     (exercises.check_table_targets, table, TABLE_WRONG),
@@ -246,6 +319,9 @@ BANK = [
     (exercises.check_point_velocity, S.point_velocity, VELOCITY_WRONG),
     (exercises.check_clamp_step, S.clamp_step, CLAMP_WRONG),
     (exercises.check_central_difference_column, S.central_difference_column, CENTRAL_WRONG),
+    (exercises.check_geodesic_distances, S.geodesic_distances, GEODESIC_WRONG),
+    (exercises.check_stretched_pairs, S.stretched_pairs, PAIRS_WRONG),
+    (exercises.check_damped_least_squares, S.damped_least_squares, DAMPED_WRONG),
 ]
 IDS = [check.__name__ for check, _, _ in BANK]
 

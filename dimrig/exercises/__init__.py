@@ -5,15 +5,15 @@ Each `check_*` calls the reader's function on inputs chosen so that the usual mi
 the library's answer, and returns a Feedback that reads as advice, not as a traceback.
 
 - feedback      the harness: Feedback, and calling, shape-checking and grading the answer
-- rigidity      chapters 1-2: rigidity (Eqs. 3-4), the rotation block (Eq. 6), a held point's
-                velocity (Eq. 5)
-- stretching    chapter 3: the stretching correction (Algorithm 1)
+- rigidity      chapters 1-2: geodesic distances (Section IV.A), rigidity (Eqs. 3-4), the
+                rotation block (Eq. 6), a held point's velocity (Eq. 5)
+- stretching    chapter 3: the stretching correction (Algorithm 1) and the pairs it pulls
 - obstacles     chapters 4-5: the null-space projector (Eq. 11), the desired displacement,
                 the step clamp (Algorithm 3)
 - rope          chapter 6: the cylinder's targets (Section V.A)
 - cloth         chapters 7-9: the table's targets, the reflection, the strain (Section V.B-D)
 - beyond        chapters 10-12: UCB1-Normal, a finite-difference column (forward and
-                central), the chained Jacobian
+                central), the chained Jacobian, the damped least-squares step
 - models        chapter 13: Broyden's update of the adaptive Jacobian
 
 The teacher's answers are in `dimrig.exercises.solutions`. Importing this package needs
@@ -23,6 +23,7 @@ numpy and scipy only: no simulator, no viewer.
 from .beyond import (
     check_central_difference_column,
     check_chained_jacobian,
+    check_damped_least_squares,
     check_finite_difference_column,
     check_ucb1_normal_index,
 )
@@ -30,9 +31,14 @@ from .cloth import check_reflection, check_strain, check_table_targets
 from .feedback import Feedback
 from .models import check_broyden_update
 from .obstacles import check_clamp_step, check_coverage_desired, check_null_space_projector
-from .rigidity import check_point_velocity, check_rigidity, check_rotation_block
+from .rigidity import (
+    check_geodesic_distances,
+    check_point_velocity,
+    check_rigidity,
+    check_rotation_block,
+)
 from .rope import check_cylinder_targets
-from .stretching import check_stretching_correction
+from .stretching import check_stretched_pairs, check_stretching_correction
 
 __all__ = [
     "Feedback",
@@ -42,13 +48,16 @@ __all__ = [
     "check_clamp_step",
     "check_coverage_desired",
     "check_cylinder_targets",
+    "check_damped_least_squares",
     "check_finite_difference_column",
+    "check_geodesic_distances",
     "check_null_space_projector",
     "check_point_velocity",
     "check_reflection",
     "check_rigidity",
     "check_rotation_block",
     "check_strain",
+    "check_stretched_pairs",
     "check_stretching_correction",
     "check_table_targets",
     "check_ucb1_normal_index",

@@ -268,3 +268,56 @@ def _one_central(exercise, function, plus, minus, h):
     return Feedback(
         exercise, False, ["that is not the difference of the two states over the 2h between them"]
     )
+
+
+DAMPED_POINTS = 1.0  # the damped least-squares step: one regularised solve
+
+
+def _damped_cases():
+    """(J, dx, damping, what the case is): wide, tall and near-singular Jacobians."""
+    rng = np.random.default_rng(120)
+    wide = rng.normal(size=(6, 7))
+    tall = rng.normal(size=(12, 6))
+    singular = rng.normal(size=(6, 7))
+    singular[5] = singular[4] + 1e-9  # two rows the same: a singular J J^T
+    return [
+        (wide, rng.normal(size=6), 0.1, "a 6 x 7 arm"),
+        (tall, rng.normal(size=12), 0.3, "a 12 x 6 object Jacobian"),
+        (singular, rng.normal(size=6), 0.05, "an arm at a singularity"),
+    ]
+
+
+def check_damped_least_squares(function):
+    """Chapter 12: `function(J, dx, damping)` -> the joint step J^T (J J^T + damping^2 I)^-1
+    dx, the damped least-squares solution of J dq = dx (the same as (J^T J + damping^2 I)^-1
+    J^T dx)."""
+    exercise = "the damped least-squares step (chapter 12)"
+    verdicts = [
+        (case, _one_damped(exercise, function, J, dx, damping))
+        for J, dx, damping, case in _damped_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "J^T (J J^T + damping^2 I)^-1 dx: small steps even where J is singular",
+        DAMPED_POINTS,
+    )
+
+
+def _one_damped(exercise, function, J, dx, damping):
+    rows = len(J)
+    expected = J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(rows), dx)
+    done, result = grade(exercise, function, (J, dx, damping), expected, "right", "one per joint")
+    if done is not None:
+        return done
+    diagnoses = [
+        (np.linalg.pinv(J) @ dx, "the damping is missing: that is the plain pseudo-inverse"),
+        (
+            J.T @ np.linalg.solve(J @ J.T + damping * np.eye(rows), dx),
+            "square the damping: J J^T + damping^2 I",
+        ),
+        (J.T @ dx, "solve (J J^T + damping^2 I) y = dx first, then J^T y: J^T alone is not it"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not J^T (J J^T + damping^2 I)^-1 dx"])

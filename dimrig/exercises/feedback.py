@@ -86,6 +86,7 @@ def forbidden():
     ask for, and the teacher's solutions."""
     from .. import reference, scenes, solve, stretching, tasks, tuning
     from ..jacobian import (
+        geodesic_distances,
         jacobian,
         jacobian_unchecked,
         point_jacobian,
@@ -96,6 +97,7 @@ def forbidden():
     from . import solutions
 
     library = [
+        geodesic_distances,
         rigidity,
         rigidity_unchecked,
         jacobian,  # its rotation columns hold Eq. 6's block

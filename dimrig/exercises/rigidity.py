@@ -271,3 +271,94 @@ def check_point_velocity(function):
         POINT_VELOCITY_POINTS,
         unscored=["a pure translation"],  # leaving the turn out is right there
     )
+
+
+GEODESIC_POINTS = 1.0  # Section IV.A: shortest paths along the object's edges
+
+
+def _geodesic_cases():
+    """(description, rest points, edges): ropes bent so that the geodesic is not the straight
+    line, a cloth grid, and a straight rope, where the two agree."""
+    bent = np.array([[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0], [0.2, 0.1, 0], [0.2, 0.2, 0.05]])
+    u = np.array([[0, 0.2, 0], [0, 0.1, 0], [0, 0, 0], [0.1, 0, 0], [0.2, 0, 0], [0.2, 0.1, 0]])
+    u = np.vstack([u, [[0.2, 0.2, 0]]])
+    grid = np.array([[x, y, 0.0] for y in (0, 0.1, 0.2) for x in (0, 0.1, 0.2)])
+    grid_edges = [[i, i + 1] for i in range(9) if i % 3 != 2] + [[i, i + 3] for i in range(6)]
+    straight = np.c_[np.linspace(0, 0.4, 5), np.zeros(5), np.zeros(5)]
+
+    def chain(count):
+        return [[i, i + 1] for i in range(count - 1)]
+
+    return [
+        ("a rope bent twice", bent, chain(5)),
+        ("a rope bent into a U", u, chain(7)),
+        ("a 3 x 3 cloth, edges along the rows and columns", grid, grid_edges),
+        ("a straight rope", straight, chain(5)),
+    ]
+
+
+def _geodesic_case(exercise, function, rest, edges):
+    expected = geodesic_distances(rest, np.array(edges))
+    result, failure = call(exercise, function, (rest, np.array(edges)), expected, finite=False)
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9):
+        return Feedback(exercise, True, ["right"])
+    if not np.all(np.isfinite(result)):
+        return Feedback(
+            exercise,
+            False,
+            [
+                "some distances are inf: points not joined by an edge are still joined by a "
+                "path of edges; D is the length of the shortest one"
+            ],
+        )
+    hops = _hop_counts(len(rest), edges)
+    diagnoses = [
+        (
+            geodesic_distances(rest),
+            "you measured straight-line distances; D is along the object, the shortest path "
+            "through its edges",
+        ),
+        (hops, "you counted the edges on the path; weigh each by its length at rest"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    if not np.allclose(result, result.T, atol=1e-9):
+        return Feedback(exercise, False, ["D must be symmetric: the path from i to j is j's to i"])
+    if not np.allclose(np.diag(result), 0.0, atol=1e-9):
+        return Feedback(exercise, False, ["a point is at distance 0 from itself: D's diagonal"])
+    i, j = np.unravel_index(np.argmax(np.abs(result - expected)), expected.shape)
+    return Feedback(
+        exercise,
+        False,
+        [f"D[{i}, {j}] is off by {abs(result[i, j] - expected[i, j]):.3g} m"],
+    )
+
+
+def _hop_counts(count, edges):
+    """The number of edges on the shortest path between every pair (unit lengths)."""
+    hops = np.full((count, count), np.inf)
+    np.fill_diagonal(hops, 0.0)
+    for a, b in edges:
+        hops[a, b] = hops[b, a] = 1.0
+    for k in range(count):  # Floyd-Warshall
+        hops = np.minimum(hops, hops[:, k : k + 1] + hops[k : k + 1, :])
+    return hops
+
+
+def check_geodesic_distances(function):
+    """Chapter 1: `function(rest_points, edges)` -> (P, P), the geodesic distances D of
+    Section IV.A: the shortest path along the (E, 2) edges, each as long as it is at rest."""
+    exercise = "geodesic distances (Section IV.A)"
+    verdicts = [
+        (description, _geodesic_case(exercise, function, rest, edges))
+        for description, rest, edges in _geodesic_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "the shortest path along the edges, each weighed by its length at rest",
+        GEODESIC_POINTS,
+        unscored=["a straight rope"],  # straight-line distances are right there
+    )

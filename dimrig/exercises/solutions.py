@@ -102,3 +102,27 @@ def clamp_step(qdot, alpha):
 
 def central_difference_column(after_plus, after_minus, h):
     return ((after_plus - after_minus) / (2 * h)).ravel()
+
+
+def geodesic_distances(rest_points, edges):
+    count = len(rest_points)
+    D = np.full((count, count), np.inf)
+    np.fill_diagonal(D, 0.0)
+    for i, j in edges:
+        D[i, j] = D[j, i] = np.linalg.norm(rest_points[i] - rest_points[j])
+    for k in range(count):  # Floyd-Warshall: paths through point k
+        D = np.minimum(D, D[:, [k]] + D[[k], :])
+    return D
+
+
+def stretched_pairs(points, D, lam):
+    pairs = []
+    for i in range(len(points)):
+        for j in range(i + 1, len(points)):
+            if np.linalg.norm(points[j] - points[i]) - D[i, j] > lam:
+                pairs.append((i, j))
+    return np.array(pairs, dtype=int).reshape(-1, 2)
+
+
+def damped_least_squares(J, dx, damping):
+    return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(len(J)), dx)

@@ -7,7 +7,7 @@ The checker runs the answer on several cases (`_cases`) and gives partial credit
 import numpy as np
 
 from .. import geodesic_distances, stretching_correction
-from .feedback import Feedback, combine, diagnose, grade
+from .feedback import Feedback, call, combine, diagnose, grade
 
 STRETCHING_POINTS = 3.0  # Algorithm 1: every pair, a threshold, a split correction
 
@@ -122,4 +122,80 @@ def check_stretching_correction(function):
         "only pairs stretched past lambda are pulled, each half of v toward the other",
         STRETCHING_POINTS,
         unscored=["nothing stretched"],  # no correction: doing nothing is right there
+    )
+
+
+PAIRS_POINTS = 1.0  # Algorithm 1's condition: which pairs it pulls
+
+
+def _stretched(points, D, lam, fires=lambda excess, lam: excess > lam, pairs=None):
+    """The (K, 2) pairs i < j that `fires`, in order."""
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    i, j = np.triu_indices(len(points), k=1)
+    keep = fires((E - D)[i, j], lam)
+    if pairs is not None:
+        keep &= pairs[i, j] > 0
+    return np.c_[i[keep], j[keep]]
+
+
+def _rows(array):
+    """The rows of a (K, 2) array as a sorted list of pairs, whatever their order."""
+    return sorted(map(tuple, np.asarray(array, dtype=float).reshape(-1, 2).tolist()))
+
+
+def _pair_case(exercise, function, points, D, lam):
+    expected = _stretched(points, D, lam)
+    result, failure = call(exercise, function, (points, D, lam))
+    if failure is not None:
+        return failure
+    if result.size and (result.ndim != 2 or result.shape[1] != 2):
+        return Feedback(exercise, False, [f"return one row (i, j) per pair, got {result.shape}"])
+    if _rows(result) == _rows(expected):
+        return Feedback(exercise, True, ["right"])
+    both_ways = np.r_[expected, expected[:, ::-1]]
+    diagnoses = [
+        (
+            _stretched(points, D, lam, lambda excess, lam: excess - lam < 0),
+            "this is Algorithm 1 "
+            "as printed, 'Delta - lambda < 0': it fires on the pairs that are not stretched",
+        ),
+        (
+            _stretched(points, D, lam, lambda excess, lam: np.abs(excess) > lam),
+            "squeezed pairs are slack, not stretched: compare E - D with lambda, not |E - D|",
+        ),
+        (
+            _stretched(points, D, lam, pairs=_neighbours(len(points))),
+            "only neighbouring points "
+            "(j = i + 1) were compared; Algorithm 1 checks every pair i < j",
+        ),
+        (both_ways, "each pair once, with i < j: you listed (j, i) too"),
+        (
+            _stretched(points, D, lam, lambda excess, lam: excess > 0),
+            "pairs stretched by less than lambda are allowed: only E - D > lambda counts",
+        ),
+    ]
+    for wrong, message in diagnoses:
+        if _rows(result) == _rows(wrong):
+            return Feedback(exercise, False, [message])
+    return Feedback(
+        exercise,
+        False,
+        [f"{len(_rows(result))} pairs listed, {len(expected)} are stretched past lambda"],
+    )
+
+
+def check_stretched_pairs(function):
+    """Chapter 3: `function(points, D, lam)` -> (K, 2), the pairs (i, j), i < j, that
+    Algorithm 1 pulls: those whose distance exceeds D_ij by more than lambda, in any order."""
+    exercise = "the pairs Algorithm 1 pulls"
+    verdicts = [
+        (description, _pair_case(exercise, function, points, D, lam))
+        for description, points, D, lam in _cases()  # the correction's cases
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "every pair i < j with E_ij - D_ij > lambda, each once",
+        PAIRS_POINTS,
+        unscored=["nothing stretched"],  # no pair: an empty answer is right there
     )
