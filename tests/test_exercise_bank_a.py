@@ -20,9 +20,12 @@ def per_gripper(distance):
     return answer
 
 
+RIGIDITY_CASES = rigidity._rigidity_cases()  # built here: it calls geodesic_distances
+
+
 def euclidean_rigidity(D, grasped, k):
     """Straight-line distances between the points (which it finds from the notebook)."""
-    points = next(c.points for c in rigidity._rigidity_cases() if np.array_equal(c.D, D))
+    points = next(c.points for c in RIGIDITY_CASES if np.array_equal(c.D, D))
     E = np.linalg.norm(points[:, None] - points[None], axis=2)
     return np.stack([np.exp(-k * E[:, g].min(axis=1)) for g in grasped], axis=1)
 

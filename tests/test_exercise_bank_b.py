@@ -307,6 +307,140 @@ DAMPED_WRONG = [
 ]
 
 
+def nearest_distances(points, targets, axis):
+    return np.linalg.norm(targets[:, None] - points[None], axis=2).min(axis=axis)
+
+
+RHO_WRONG = [
+    (lambda p, t: nearest_distances(p, t, 0).sum(), "summed, over the points"),
+    (lambda p, t: nearest_distances(p, t, 1).mean(), "not a mean"),
+    (lambda p, t: (nearest_distances(p, t, 1) ** 2).sum(), "not their squares"),
+    (lambda p, t: np.linalg.norm(t[:, None] - p[None], axis=2).sum(), "only the nearest"),
+    (lambda p, t: nearest_distances(p, t, 1).max(), "rho is off by"),
+]
+
+
+def weighted(qdot, radian_length, factor):
+    out = np.array(qdot, dtype=float)
+    out[:, 3:] *= factor(radian_length)
+    return out
+
+
+def clamp_by(qdot, alpha, measured, scaled):
+    length = np.linalg.norm(measured)
+    return scaled * alpha / length if length > alpha else scaled
+
+
+WEIGHTED_WRONG = [
+    (lambda q, a, r: clamp_by(q, a, q, q), "plain norm"),
+    (lambda q, a, r: clamp_by(q, a, weighted(q, r, lambda r: 1 / r), q), "do not divide"),
+    (
+        lambda q, a, r: clamp_by(q, a, weighted(q, r, lambda r: r), weighted(q, r, lambda r: r)),
+        "the weights are for the norm alone",
+    ),
+    (lambda q, a, r: np.clip(q, -a, a), "weighted length"),
+    (lambda q, a, r: clamp_by(q, a, weighted(q, r, lambda r: r), q) * 2, "weighted length"),
+]
+
+
+def choice(rule):
+    def answer(sums, squares, plays):
+        n = plays.sum() + 1
+        return rule(sums, squares, plays, n)
+
+    return answer
+
+
+def most_played_starved(sums, squares, plays, n):
+    starved = np.flatnonzero(plays < max(2, np.ceil(8 * np.log(n))))
+    if len(starved):
+        return int(starved[np.argmax(plays[starved])])
+    return int(np.argmax(S.ucb1_normal_index(sums, squares, plays, n)))
+
+
+CHOICE_WRONG = [
+    (choice(lambda s, q, p, n: int(np.argmax(S.ucb1_normal_index(s, q, p, n)))), "played first"),
+    (choice(lambda s, q, p, n: int(np.argmax(s / p))), "mean alone"),
+    (
+        choice(lambda s, q, p, n: int(np.argmin(S.ucb1_normal_index(s, q, p, n)))),
+        "not the smallest",
+    ),
+    (choice(most_played_starved), "played first"),
+    (choice(lambda s, q, p, n: int(np.argmax(p))), "cases right"),
+]
+
+PREDICTION_WRONG = [
+    (lambda J, dq, dP: np.linalg.norm(J @ dq - dP), "divide by |dP|"),
+    (lambda J, dq, dP: np.linalg.norm(J @ dq - dP) / np.linalg.norm(J @ dq), "not the predicted"),
+    (
+        lambda J, dq, dP: np.linalg.norm(J @ dq - dP) ** 2 / np.linalg.norm(dP) ** 2,
+        "not their squares",
+    ),
+    (lambda J, dq, dP: np.abs(J @ dq - dP).sum() / np.abs(dP).sum(), "Euclidean norms"),
+    (lambda J, dq, dP: np.linalg.norm(J @ dq + dP) / np.linalg.norm(dP), "that is not"),
+]
+
+
+def escape_from(pick, unit=True, sign=1):
+    def answer(pairs):
+        gaps = pairs[:, 0] - pairs[:, 1]
+        gap = sign * gaps[pick(np.linalg.norm(gaps, axis=1))]
+        return gap / np.linalg.norm(gap) if unit else gap
+
+    return answer
+
+
+ESCAPE_WRONG = [
+    (escape_from(np.argmin, sign=-1), "into the obstacle"),
+    (escape_from(np.argmin, unit=False), "normalise"),
+    (escape_from(np.argmax), "not the farthest"),
+    (escape_from(lambda lengths: 0), "not the first listed"),
+    (lambda pairs: pairs[0, 0] / np.linalg.norm(pairs[0, 0]), "that is not"),
+]
+
+
+def mirrored(v_rule, w_rule):
+    def answer(twist, n):
+        v, w = twist[:3], twist[3:]
+        return np.r_[v_rule(v, n), w_rule(w, n)]
+
+    return answer
+
+
+def reflect_vector(x, n):
+    return x - 2 * (x @ n) * n
+
+
+MIRROR_TWIST_WRONG = [
+    (mirrored(reflect_vector, reflect_vector), "sense reverses"),
+    (mirrored(reflect_vector, lambda w, n: w), "the turn changes too"),
+    (lambda twist, n: -twist, "not a half turn"),
+    (mirrored(lambda v, n: -reflect_vector(v, n), reflect_vector), "as a point does"),
+    (mirrored(lambda v, n: v, lambda w, n: -w), "that is not"),
+]
+
+
+def strain_from(relative_to, absolute=False, upper=False):
+    def answer(points, D):
+        E = np.linalg.norm(points[:, None] - points[None], axis=2)
+        out = np.zeros_like(D)
+        apart = D > 0
+        out[apart] = (E - D)[apart] / relative_to(E, D)[apart]
+        out = np.abs(out) if absolute else out
+        return np.triu(out) if upper else out
+
+    return answer
+
+
+STRAIN_MATRIX_WRONG = [
+    (lambda points, D: np.linalg.norm(points[:, None] - points[None], axis=2) - D, "divide by D"),
+    (strain_from(lambda E, D: D, absolute=True), "keep the sign"),
+    (strain_from(lambda E, D: E), "not by E"),
+    (strain_from(lambda E, D: D, upper=True), "symmetric"),
+    (strain_from(lambda E, D: 2 * D), "that is not"),
+]
+
+
 BANK = [
     (exercises.check_cylinder_targets, S.cylinder_targets, CYLINDER_WRONG),
     (exercises.check_table_targets, table, TABLE_WRONG),
@@ -322,6 +456,13 @@ BANK = [
     (exercises.check_geodesic_distances, S.geodesic_distances, GEODESIC_WRONG),
     (exercises.check_stretched_pairs, S.stretched_pairs, PAIRS_WRONG),
     (exercises.check_damped_least_squares, S.damped_least_squares, DAMPED_WRONG),
+    (exercises.check_winding_rho, S.winding_rho, RHO_WRONG),
+    (exercises.check_weighted_clamp, S.weighted_clamp, WEIGHTED_WRONG),
+    (exercises.check_ucb1_choice, S.ucb1_choice, CHOICE_WRONG),
+    (exercises.check_prediction_error, S.prediction_error, PREDICTION_WRONG),
+    (exercises.check_escape_direction, S.escape_direction, ESCAPE_WRONG),
+    (exercises.check_mirror_twist, S.mirror_twist, MIRROR_TWIST_WRONG),
+    (exercises.check_strain_matrix, S.strain_matrix, STRAIN_MATRIX_WRONG),
 ]
 IDS = [check.__name__ for check, _, _ in BANK]
 

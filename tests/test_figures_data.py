@@ -89,3 +89,25 @@ def test_fig5_at_the_paper_s_scale_holds_whole_converged_runs_over_five_seeds():
         assert not any(stops(curve[:t]) for t in range(101, length))  # not any earlier
     assert ", ".join(str(n) for n in lengths) in row
     assert "tore in none of its" in row
+
+
+def test_fig7_at_the_paper_s_scale_holds_whole_converged_runs_at_two_noise_levels():
+    """Fig. 7 at 45 x 45: at least 5 seeds at 0 and at 20 mm, each run stopped by the rule or
+    its cap, the cloth never torn, and the index's medians and diverged counts those of the
+    data (recomputed here)."""
+    row = _row("fig7-paper-scale")
+    with np.load(FIGURES / "fig7-cloth-spreading-noise-paper-scale.npz") as data:
+        sigmas, errors, coverage = data["values"], data["errors"], data["extra"]
+        stretch, lengths = data["stretch"], data["lengths"]
+    assert [round(1000 * s) for s in sigmas] == [0, 20] and errors.shape[1] >= 5
+    seeds = errors.shape[1]
+    assert len(lengths) == len(stretch) == len(sigmas) * seeds
+    for strain, length in zip(stretch, lengths, strict=True):
+        assert strain[:length].max() <= 1.0 and 100 < length <= 2000
+    for sigma, curves, covered in zip(sigmas, errors, coverage, strict=True):
+        median = round(np.median(covered[:, -1]))
+        assert f"{round(1000 * sigma)} mm: {median} (" in row
+        diverged = int(np.sum(curves[:, -1] > curves[:, 0]))
+        assert f"{round(1000 * sigma)} mm: {diverged}" in row.split("rho above its start: ")[1]
+    assert ", ".join(str(n) for n in lengths) in row
+    assert "tore in none of its" in row

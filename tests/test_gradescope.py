@@ -83,10 +83,11 @@ def test_run_autograder_grades_right_wrong_and_hostile_notebooks(autograder):
             "notes.txt": "not a notebook, not graded",
         },
     )
-    # three notebooks of chapter 1: one test for its exercise, the best of the three
-    assert [test["name"] for test in summary["tests"]] == ["01.1"]
-    (test,) = summary["tests"]
+    # three notebooks of chapter 1: one test for each of its exercises, the best of the three
+    assert [test["name"] for test in summary["tests"]] == ["01.1", "01.5"]
+    test, unanswered = summary["tests"]
     assert test["score"] == test["max_score"] == summary["score"] == 1.0, summary
+    assert unanswered["score"] == 0.0 and "cases right" in unanswered["output"]  # the stub
     assert test["output"]  # the praise
 
 
@@ -100,7 +101,7 @@ def test_two_chapters_give_a_test_each_and_a_wrong_answer_says_why(autograder):
         },
     )
     tests = {test["name"]: test for test in summary["tests"]}
-    assert sorted(tests) == ["01.1", "02.1"] and summary["score"] == 0.0
+    assert sorted(tests) == ["01.1", "01.5", "02.1", "02.5"] and summary["score"] == 0.0
     assert "ValueError" in tests["01.1"]["output"]
     assert "no function named rotation_block" in tests["02.1"]["output"]
 

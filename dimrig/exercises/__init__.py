@@ -8,13 +8,14 @@ the library's answer, and returns a Feedback that reads as advice, not as a trac
 - rigidity      chapters 1-2: geodesic distances (Section IV.A), rigidity (Eqs. 3-4), the
                 rotation block (Eq. 6), a held point's velocity (Eq. 5)
 - stretching    chapter 3: the stretching correction (Algorithm 1) and the pairs it pulls
-- obstacles     chapters 4-5: the null-space projector (Eq. 11), the desired displacement,
-                the step clamp (Algorithm 3)
-- rope          chapter 6: the cylinder's targets (Section V.A)
-- cloth         chapters 7-9: the table's targets, the reflection, the strain (Section V.B-D)
-- beyond        chapters 10-12: UCB1-Normal, a finite-difference column (forward and
-                central), the chained Jacobian, the damped least-squares step
-- models        chapter 13: Broyden's update of the adaptive Jacobian
+- obstacles     chapters 4-5: the null-space projector (Eq. 11), the way out of the nearest
+                obstacle (Algorithm 2), the desired displacement, the step clamp (Algorithm 3)
+- rope          chapter 6: the cylinder's targets and the coverage task's rho (Section V.A)
+- cloth         chapters 7-9: the table's targets, the clamp in the paper's units, the
+                reflection and a mirrored twist, the strain and every pair's (Section V.B-D)
+- beyond        chapters 10-12: UCB1-Normal's index and choice, a finite-difference column
+                (forward and central), the chained Jacobian, the damped least-squares step
+- models        chapter 13: Broyden's update of the adaptive Jacobian, a model's prediction error
 
 The teacher's answers are in `dimrig.exercises.solutions`. Importing this package needs
 numpy and scipy only: no simulator, no viewer.
@@ -25,19 +26,32 @@ from .beyond import (
     check_chained_jacobian,
     check_damped_least_squares,
     check_finite_difference_column,
+    check_ucb1_choice,
     check_ucb1_normal_index,
 )
-from .cloth import check_reflection, check_strain, check_table_targets
+from .cloth import (
+    check_mirror_twist,
+    check_reflection,
+    check_strain,
+    check_strain_matrix,
+    check_table_targets,
+    check_weighted_clamp,
+)
 from .feedback import Feedback
-from .models import check_broyden_update
-from .obstacles import check_clamp_step, check_coverage_desired, check_null_space_projector
+from .models import check_broyden_update, check_prediction_error
+from .obstacles import (
+    check_clamp_step,
+    check_coverage_desired,
+    check_escape_direction,
+    check_null_space_projector,
+)
 from .rigidity import (
     check_geodesic_distances,
     check_point_velocity,
     check_rigidity,
     check_rotation_block,
 )
-from .rope import check_cylinder_targets
+from .rope import check_cylinder_targets, check_winding_rho
 from .stretching import check_stretched_pairs, check_stretching_correction
 
 __all__ = [
@@ -49,16 +63,23 @@ __all__ = [
     "check_coverage_desired",
     "check_cylinder_targets",
     "check_damped_least_squares",
+    "check_escape_direction",
     "check_finite_difference_column",
     "check_geodesic_distances",
+    "check_mirror_twist",
     "check_null_space_projector",
     "check_point_velocity",
+    "check_prediction_error",
     "check_reflection",
     "check_rigidity",
     "check_rotation_block",
     "check_strain",
+    "check_strain_matrix",
     "check_stretched_pairs",
     "check_stretching_correction",
     "check_table_targets",
+    "check_ucb1_choice",
     "check_ucb1_normal_index",
+    "check_weighted_clamp",
+    "check_winding_rho",
 ]

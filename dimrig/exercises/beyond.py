@@ -1,5 +1,6 @@
-"""Chapters 10 to 12, beyond the paper: the UCB1-Normal index, a finite-difference column
-of the Jacobian, and the Jacobian chained through an arm."""
+"""Chapters 10 to 12, beyond the paper: UCB1-Normal's index and choice, a finite-difference
+column of the Jacobian (forward and central), the Jacobian chained through an arm and the
+damped least-squares step."""
 
 import numpy as np
 
@@ -321,3 +322,64 @@ def _one_damped(exercise, function, J, dx, damping):
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
     return Feedback(exercise, False, ["that is not J^T (J J^T + damping^2 I)^-1 dx"])
+
+
+CHOICE_POINTS = 1  # UCB1-Normal's whole rule: the starved arms first, then the index
+
+
+def _choice_cases():
+    """(sums, squares, plays, what the case is): rounds early and late in a bandit's life,
+    the rewards of each arm exactly its mean and spread, so that the arm of the largest mean,
+    the arm of the largest index and arm 0 differ where an arm is played enough."""
+    cases = []
+    for plays, means, what in (
+        ([40, 2, 40], [0.5, 0.1, 0.3], "one arm starved at round 83"),
+        ([200, 60, 200, 200], [0.5, 0.42, 0.1, 0.2], "every arm played enough, round 661"),
+        ([5, 3, 3], [0.5, 0.1, 0.2], "early: two arms starved as much"),
+        ([120, 130, 50], [0.3, 0.35, 0.25], "every arm played enough, round 301"),
+    ):
+        plays, means = np.array(plays, dtype=float), np.array(means)
+        spread = 0.3  # the rewards' standard deviation (n - 1 in the denominator)
+        sums = means * plays
+        squares = plays * means**2 + (plays - 1) * spread**2
+        cases.append((sums, squares, plays, what))
+    return cases
+
+
+def check_ucb1_choice(function):
+    """Chapter 10: `function(sums, squares, plays)` -> the arm UCB1-Normal plays this round
+    (n = plays.sum() + 1): an arm played fewer than max(2, ceil(8 ln n)) times first (the
+    least played, the first of a tie), else the largest index."""
+    exercise = "UCB1-Normal's choice (chapter 10)"
+    verdicts = [
+        (case, _one_choice(exercise, function, sums, squares, plays))
+        for sums, squares, plays, case in _choice_cases()
+    ]
+    return combine(exercise, verdicts, "starved arms first, then the largest index", CHOICE_POINTS)
+
+
+def _one_choice(exercise, function, sums, squares, plays):
+    n = plays.sum() + 1
+    starved = np.flatnonzero(plays < max(2, np.ceil(8 * np.log(n))))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        index = ucb1_normal_index(sums, squares, plays, n)
+    best = int(np.argmax(index))
+    expected = np.array(starved[np.argmin(plays[starved])] if len(starved) else best)
+    done, result = grade(exercise, function, (sums, squares, plays), expected, "right")
+    if done is not None:
+        return done
+    diagnoses = []
+    if len(starved):
+        diagnoses.append(
+            (
+                np.array(best),
+                "an arm played fewer than ceil(8 ln n) times is played first, whatever its index",
+            )
+        )
+    diagnoses += [
+        (np.array(int(np.argmax(sums / plays))), "the mean alone never explores: add the bonus"),
+        (np.array(int(np.argmin(index))), "play the largest index, not the smallest"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, [f"arm {int(result)} is not the one UCB1-Normal plays"])

@@ -1,5 +1,6 @@
-"""Chapters 7 to 9: the table's targets (Section V.B), the reflection across the plane of
-symmetry (Section V.C) and the strain (Section V.D)."""
+"""Chapters 7 to 9: the table's targets and the clamp in the paper's units (Section V.B), the
+reflection across the plane of symmetry and a mirrored twist (Section V.C), and the strain,
+its largest and every pair's (Section V.D)."""
 
 import numpy as np
 
@@ -268,3 +269,165 @@ def _one_strain(exercise, function, points, D):
             "compute it for every pair and take the largest",
         )
     return Feedback(exercise, False, [message])
+
+
+WEIGHTED_CLAMP_POINTS = 1  # the clamp with a radian counted as a length
+
+
+def _weighted_clamp_cases():
+    """(description, qdot as (G, 6), alpha, radian_length)."""
+    rng = np.random.default_rng(7)
+    turning = np.array([[0.001, 0.0, 0.0, 0.0, 0.0, 0.4], [0.0, 0.001, 0.0, 0.02, 0.0, 0.0]])
+    return [
+        ("two grippers, mostly turning, the paper's 5 cm a radian", turning, 0.002, 0.05),
+        (
+            "random twists over the cap, 5 cm a radian",
+            rng.normal(scale=0.01, size=(2, 6)),
+            0.004,
+            0.05,
+        ),
+        ("one gripper, a radian counted as 1 m", rng.normal(scale=0.01, size=(1, 6)), 0.003, 1.0),
+        ("a command under the cap", 1e-4 * rng.normal(size=(2, 6)), 0.01, 0.05),
+    ]
+
+
+def _weighted_clamp_case(exercise, function, qdot, alpha, radian_length):
+    weights = np.r_[np.ones(3), radian_length * np.ones(3)]
+    length = np.linalg.norm(qdot * weights)
+    expected = qdot * alpha / length if length > alpha else qdot
+    done, result = grade(exercise, function, (qdot, alpha, radian_length), expected, "right")
+    if done is not None:
+        return done
+    plain = np.linalg.norm(qdot)
+    inverse = np.linalg.norm(qdot * np.r_[np.ones(3), np.ones(3) / radian_length])
+    diagnoses = [
+        (
+            qdot * alpha / plain if plain > alpha else qdot,
+            "you took the plain norm; weigh the rotations by radian_length first (a radian "
+            "counts as radian_length metres)",
+        ),
+        (
+            qdot * alpha / inverse if inverse > alpha else qdot,
+            "multiply the rotations by radian_length, do not divide",
+        ),
+        (
+            (qdot * weights) * alpha / length if length > alpha else qdot * weights,
+            "the weights are for the norm alone: scale the command as it is, not the weighted one",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not qdot scaled to a weighted length of alpha"])
+
+
+def check_weighted_clamp(function):
+    """Chapter 7: `function(qdot, alpha, radian_length)` -> the (G, 6) command capped as the
+    library's clamp does: the norm over translations and radian_length times rotations,
+    the whole command scaled when that norm exceeds alpha."""
+    exercise = "the step clamp in the paper's units"
+    verdicts = [
+        (case, _weighted_clamp_case(exercise, function, qdot, alpha, length))
+        for case, qdot, alpha, length in _weighted_clamp_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "one weighted norm, a radian worth radian_length metres; the command scaled as it is",
+        WEIGHTED_CLAMP_POINTS,
+        unscored=["a command under the cap"],  # returning qdot untouched is right there
+    )
+
+
+MIRROR_TWIST_POINTS = 1  # a reflection of a velocity and of a turn, which are not alike
+
+
+def _mirror_twist_cases():
+    """(description, twist (v, w) in the world frame, unit normal of a plane through 0)."""
+    rng = np.random.default_rng(8)
+    cases = [
+        ("the chapter's plane x = 0, a random twist", rng.normal(size=6), np.array([1.0, 0, 0]))
+    ]
+    for n in range(2):
+        normal = rng.normal(size=3)
+        cases.append(
+            (f"a tilted plane {n + 1}", rng.normal(size=6), normal / np.linalg.norm(normal))
+        )
+    cases.append(
+        ("a turn about the normal", np.array([0, 0, 0, 0.3, 0, 0.0]), np.array([1.0, 0, 0]))
+    )
+    return cases
+
+
+def _mirror_twist_case(exercise, function, twist, normal):
+    v, w = twist[:3], twist[3:]
+    mirrored_v = v - 2 * (v @ normal) * normal
+    reflected_w = w - 2 * (w @ normal) * normal
+    expected = np.r_[mirrored_v, -reflected_w]
+    done, result = grade(exercise, function, (twist, normal), expected, "right")
+    if done is not None:
+        return done
+    diagnoses = [
+        (
+            np.r_[mirrored_v, reflected_w],
+            "a turn is not an arrow that mirrors like a velocity: in a mirror its sense "
+            "reverses, so w becomes minus its reflection",
+        ),
+        (np.r_[mirrored_v, w], "the turn changes too: w becomes minus its reflection"),
+        (-twist, "only the parts across the plane flip for v; the mirror is not a half turn"),
+        (np.r_[-mirrored_v, reflected_w], "v mirrors as a point does: v - 2 (v . n) n"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not (v - 2(v.n)n, 2(w.n)n - w)"])
+
+
+def check_mirror_twist(function):
+    """Chapter 8: `function(twist, normal)` -> (6,), a world-frame twist (v, w) mirrored
+    across the plane through the origin with unit normal n: v - 2(v.n)n, and 2(w.n)n - w
+    for the turn, an axial vector."""
+    exercise = "a twist in the mirror (Section V.C)"
+    verdicts = [
+        (case, _mirror_twist_case(exercise, function, twist, normal))
+        for case, twist, normal in _mirror_twist_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "v reflected, w reflected and reversed",
+        MIRROR_TWIST_POINTS,
+        unscored=["a turn about the normal"],  # leaving w as it is is right there
+    )
+
+
+STRAIN_MATRIX_POINTS = 1  # the strain of every pair, before the largest is taken
+
+
+def _strain_matrix_case(exercise, function, points, D):
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        expected = np.where(D > 0, (E - D) / D, 0.0)
+    done, result = grade(exercise, function, (points, D), expected, "right", "(P, P)")
+    if done is not None:
+        return done
+    with np.errstate(divide="ignore", invalid="ignore"):
+        diagnoses = [
+            (E - D, "divide by D: strain is relative to the natural length"),
+            (np.abs(expected), "keep the sign: a squeezed pair has a negative strain"),
+            (np.where(D > 0, (E - D) / E, 0.0), "divide by D, the length at rest, not by E"),
+            (np.triu(expected), "the matrix is symmetric: fill both (i, j) and (j, i)"),
+        ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not (E_ij - D_ij) / D_ij, with 0 on the diagonal"])
+
+
+def check_strain_matrix(function):
+    """Chapter 9: `function(points, D)` -> (P, P), the strain (E_ij - D_ij) / D_ij of every
+    pair, 0 on the diagonal; on the strain exercise's cases."""
+    exercise = "the strain of every pair (Section V.D)"
+    verdicts = [
+        (case, _strain_matrix_case(exercise, function, points, D)) for points, D, case in _clouds()
+    ]
+    return combine(
+        exercise, verdicts, "(E_ij - D_ij) / D_ij, signed, 0 where i = j", STRAIN_MATRIX_POINTS
+    )

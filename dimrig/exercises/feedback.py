@@ -105,6 +105,7 @@ def forbidden():
         point_jacobian,
         point_jacobian_unchecked,
         reference.point_jacobian,
+        reference.obstacle_avoidance,
         solve.clamp_step,
         solve.clamp_step_unchecked,
         stretching.stretching_correction,
@@ -113,10 +114,12 @@ def forbidden():
         stretching.StretchLimits.strain,
         reference.stretching_correction,
         tasks.Coverage.desired,
+        tasks.Coverage.error,
         tasks.reflect,
         scenes.cylinder_targets,
         scenes.table_targets,
         tuning.ucb1_normal_index,
+        tuning.UCB1Normal._choose,
     ]
     answers = [
         value

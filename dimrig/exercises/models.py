@@ -1,4 +1,5 @@
-"""Chapter 13, the models its authors compared: Broyden's update of an adaptive Jacobian."""
+"""Chapter 13, the models its authors compared: Broyden's update of an adaptive Jacobian, and
+the relative prediction error the models are compared by."""
 
 import numpy as np
 
@@ -87,3 +88,58 @@ def _one_update(exercise, function, J, dq, dP, rate):
             "dP, and J should be unchanged on every direction at right angles to dq"
         ],
     )
+
+
+ERROR_POINTS = 1  # how the models are compared: one relative norm
+
+
+def _prediction_cases():
+    """(J, dq, dP, what the case is)."""
+    rng = np.random.default_rng(31)
+    cases = []
+    for points, scale, what in (
+        (3, 0.01, "3 points, one gripper"),
+        (10, 0.002, "10 points"),
+        (5, 0.05, "5 points, a long move"),
+    ):
+        J = rng.normal(size=(3 * points, 6))
+        dq = rng.normal(0, scale, 6)
+        dP = J @ dq + rng.normal(0, scale / 3, 3 * points)
+        cases.append((J, dq, dP, what))
+    return cases
+
+
+def check_prediction_error(function):
+    """Chapter 13: `function(J, dq, dP)` -> the relative error of J's prediction of a move,
+    |J dq - dP| / |dP|, as the chapter compares the models."""
+    exercise = "a model's relative prediction error (chapter 13)"
+    verdicts = [
+        (case, _one_prediction(exercise, function, J, dq, dP))
+        for J, dq, dP, case in _prediction_cases()
+    ]
+    return combine(
+        exercise, verdicts, "|J dq - dP| / |dP|: the share of the move missed", ERROR_POINTS
+    )
+
+
+def _one_prediction(exercise, function, J, dq, dP):
+    miss = np.linalg.norm(J @ dq - dP)
+    expected = np.array(miss / np.linalg.norm(dP))
+    done, result = grade(exercise, function, (J, dq, dP), expected, "right")
+    if done is not None:
+        return done
+    diagnoses = [
+        (np.array(miss), "divide by |dP|: the error is relative to the move"),
+        (
+            np.array(miss / np.linalg.norm(J @ dq)),
+            "divide by the move that happened, |dP|, not the predicted one",
+        ),
+        (np.array(miss**2 / np.linalg.norm(dP) ** 2), "the norms, not their squares"),
+        (
+            np.array(np.abs(J @ dq - dP).sum() / np.abs(dP).sum()),
+            "use Euclidean norms, not sums of absolute values",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not |J dq - dP| / |dP|"])

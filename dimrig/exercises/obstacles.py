@@ -1,8 +1,8 @@
-"""Chapters 4 and 5: the null-space projector of Eq. 11 and the desired displacement of
-Section V.A.
+"""Chapters 4 and 5: the null-space projector of Eq. 11, the way out of the nearest obstacle
+(Algorithm 2), the desired displacement of Section V.A and the step clamp (Algorithm 3).
 
 Each checker runs the answer on several cases (`_projector_cases`, `_coverage_cases`) and
-gives partial credit through `combine`: the share of cases right times the exercise's points.
+gives partial credit through `combine`: at most half the points, by the share of cases right.
 """
 
 import numpy as np
@@ -266,4 +266,61 @@ def check_clamp_step(function):
         "one norm over the whole command, scaled down to alpha only when longer",
         CLAMP_POINTS,
         unscored=["a command under the cap"],  # returning qdot untouched is right there
+    )
+
+
+ESCAPE_POINTS = 1.0  # Algorithm 2, lines 1-7: the nearest obstacle and the way out of it
+
+
+def _escape_cases():
+    """(description, (O, 2, 3) closest pairs (p_gripper, p_obstacle))."""
+    rng = np.random.default_rng(40)
+    cases = []
+    for count, what in ((1, "one obstacle"), (3, "three obstacles"), (5, "five obstacles")):
+        grip = rng.normal(size=(count, 3)) * 0.05
+        away = rng.normal(size=(count, 3))
+        away *= rng.uniform(0.01, 0.3, size=(count, 1)) / np.linalg.norm(
+            away, axis=1, keepdims=True
+        )
+        cases.append((what, np.stack([grip, grip - away], axis=1)))
+    first_far = cases[1][1].copy()
+    order = np.argsort(-np.linalg.norm(first_far[:, 0] - first_far[:, 1], axis=1))
+    cases.append(("three obstacles, the farthest listed first", first_far[order]))
+    return cases
+
+
+def _escape_case(exercise, function, pairs):
+    gaps = pairs[:, 0] - pairs[:, 1]
+    lengths = np.linalg.norm(gaps, axis=1)
+    nearest = int(np.argmin(lengths))
+    expected = gaps[nearest] / lengths[nearest]
+    done, result = grade(exercise, function, (pairs,), expected, "right")
+    if done is not None:
+        return done
+    farthest = int(np.argmax(lengths))
+    diagnoses = [
+        (-expected, "that points into the obstacle: the way out is p_gripper - p_obstacle"),
+        (gaps[nearest], "normalise it: Algorithm 2's xdot is a unit vector (line 7)"),
+        (gaps[farthest] / lengths[farthest], "take the nearest obstacle, not the farthest"),
+        (gaps[0] / lengths[0], "take the nearest of all the obstacles, not the first listed"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not the unit vector away from the nearest obstacle"])
+
+
+def check_escape_direction(function):
+    """Chapter 4: `function(pairs)` -> (3,), Algorithm 2's xdot: of the (O, 2, 3) closest
+    pairs (p_gripper, p_obstacle), the nearest one's (p_gripper - p_obstacle), unit length."""
+    exercise = "the way out of the nearest obstacle (Algorithm 2)"
+    verdicts = [
+        (description, _escape_case(exercise, function, pairs))
+        for description, pairs in _escape_cases()
+    ]
+    return combine(
+        exercise,
+        verdicts,
+        "the nearest pair's p_gripper - p_obstacle, as a unit vector",
+        ESCAPE_POINTS,
+        unscored=["one obstacle"],  # the first pair is the nearest there
     )

@@ -1,7 +1,8 @@
-"""Chapters 1 and 2: the rigidity of Eqs. 3-4 and the rotation block of Eq. 6.
+"""Chapters 1 and 2: geodesic distances (Section IV.A), the rigidity of Eqs. 3-4, the rotation
+block of Eq. 6 and the velocity of a point held rigidly (Eq. 5).
 
 Each checker runs the answer on several cases (`_rigidity_cases`, `_rotation_cases`) and
-gives partial credit through `combine`: the share of cases right times the exercise's points.
+gives partial credit through `combine`: at most half the points, by the share of cases right.
 """
 
 from types import SimpleNamespace

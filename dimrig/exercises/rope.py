@@ -1,9 +1,9 @@
-"""Chapter 6: the cylinder's targets of Section V.A."""
+"""Chapter 6: the cylinder's targets of Section V.A and the coverage task's rho."""
 
 import numpy as np
 
 from ..scenes import cylinder_targets
-from .feedback import Feedback, combine, same_points
+from .feedback import Feedback, combine, diagnose, grade, same_points
 
 POINTS = 2  # the exercise's weight: angles, heights and the offset, on any cylinder
 
@@ -85,3 +85,54 @@ def _one_cylinder(exercise, function, center, radius, height):
     if not messages:
         messages.append("the targets are not where expected; compare with a plot of yours")
     return Feedback(exercise, False, messages)
+
+
+RHO_POINTS = 1  # the coverage task's error: a nearest-point query and a sum
+
+
+def _rho_cases():
+    """(description, points, targets): rope points and targets of several shapes."""
+    rng = np.random.default_rng(6)
+    rope = np.c_[np.linspace(0, 0.4, 8), 0.02 * np.sin(np.linspace(0, 3, 8)), np.zeros(8)]
+    ring = cylinder_targets((0.1, 0.2), 0.15, 0.05)
+    return [
+        ("a rope and the chapter's cylinder's lowest ring", rope, ring[ring[:, 2] < 0.02]),
+        ("more points than targets", rng.normal(size=(20, 3)), rng.normal(size=(5, 3))),
+        ("more targets than points", rng.normal(size=(4, 3)), rng.normal(size=(30, 3))),
+    ]
+
+
+def _rho_case(exercise, function, points, targets):
+    nearest = np.linalg.norm(targets[:, None] - points[None], axis=2)  # (T, P)
+    expected = np.array(nearest.min(axis=1).sum())
+    done, result = grade(exercise, function, (points, targets), expected, "right")
+    if done is not None:
+        return done
+    diagnoses = [
+        (
+            np.array(nearest.min(axis=0).sum()),
+            "you summed, over the points, the distance to the nearest target; rho sums over "
+            "the targets the distance to the nearest point (every target wants covering)",
+        ),
+        (np.array(nearest.min(axis=1).mean()), "rho is a sum over the targets, not a mean"),
+        (np.array((nearest.min(axis=1) ** 2).sum()), "sum the distances, not their squares"),
+        (np.array(nearest.sum()), "take only the nearest point to each target"),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(
+        exercise, False, [f"rho is off by {abs(float(result) - float(expected)):.3g} m"]
+    )
+
+
+def check_winding_rho(function):
+    """Chapter 6: `function(points, targets)` -> rho of the coverage task (Section V.A): the
+    sum over the targets of the distance to the nearest point of the object."""
+    exercise = "the coverage task's rho (Section V.A)"
+    verdicts = [
+        (case, _rho_case(exercise, function, points, targets))
+        for case, points, targets in _rho_cases()
+    ]
+    return combine(
+        exercise, verdicts, "for every target, its nearest point's distance, summed", RHO_POINTS
+    )

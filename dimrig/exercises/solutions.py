@@ -126,3 +126,47 @@ def stretched_pairs(points, D, lam):
 
 def damped_least_squares(J, dx, damping):
     return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(len(J)), dx)
+
+
+def winding_rho(points, targets):
+    return sum(np.linalg.norm(points - target, axis=1).min() for target in targets)
+
+
+def weighted_clamp(qdot, alpha, radian_length):
+    weighted = qdot.copy()
+    weighted[:, 3:] *= radian_length
+    length = np.linalg.norm(weighted)
+    return qdot * alpha / length if length > alpha else qdot
+
+
+def ucb1_choice(sums, squares, plays):
+    n = plays.sum() + 1
+    for arm in np.argsort(plays, kind="stable"):
+        if plays[arm] < max(2, np.ceil(8 * np.log(n))):
+            return int(arm)
+    means = sums / plays
+    spread = (squares - plays * means**2) / (plays - 1)
+    return int(np.argmax(means + np.sqrt(16 * spread * np.log(n - 1) / plays)))
+
+
+def prediction_error(J, dq, dP):
+    return np.linalg.norm(J @ dq - dP) / np.linalg.norm(dP)
+
+
+def escape_direction(pairs):
+    nearest = min(pairs, key=lambda pair: np.linalg.norm(pair[0] - pair[1]))
+    away = nearest[0] - nearest[1]
+    return away / np.linalg.norm(away)
+
+
+def mirror_twist(twist, normal):
+    v, w = twist[:3], twist[3:]
+    return np.r_[v - 2 * (v @ normal) * normal, 2 * (w @ normal) * normal - w]
+
+
+def strain_matrix(points, D):
+    E = np.linalg.norm(points[:, None] - points[None], axis=2)
+    strains = np.zeros_like(D)
+    apart = D > 0
+    strains[apart] = (E[apart] - D[apart]) / D[apart]
+    return strains

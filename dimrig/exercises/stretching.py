@@ -1,7 +1,8 @@
-"""Chapter 3: the stretching correction of Algorithm 1, and its printed misprint.
+"""Chapter 3: the stretching correction of Algorithm 1, its printed misprint, and the pairs
+it pulls.
 
 The checker runs the answer on several cases (`_cases`) and gives partial credit through
-`combine`: the share of cases right times `STRETCHING_POINTS`.
+`combine`: at most half of `STRETCHING_POINTS`, by the share of cases right.
 """
 
 import numpy as np

@@ -214,6 +214,11 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
         curves,
         lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
         extra=(coverage, "table covered (%)"),
+        # each run's largest strain and length, noise level by noise level, seed by seed
+        saved=dict(
+            stretch=held([h.stretch for h in results]),
+            lengths=np.array([len(h) for h in results]),
+        ),
     )
     finals = ", ".join(
         f"{1000 * s:.0f} mm: {median_range(coverage[s][:, -1], 0)} %" for s in sigmas

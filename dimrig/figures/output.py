@@ -24,10 +24,10 @@ def listed(values):
     return ", ".join(f"{value:g}" for value in values) or "none"
 
 
-def bands(out, name, curves, label, ylabel="rho (m)", extra=None):
+def bands(out, name, curves, label, ylabel="rho (m)", extra=None, saved=None):
     """Median and range over seeds of each curve: `curves` maps a value to (seeds, T); a
     second panel for `extra`, (curves, its axis label). Writes <name>.png and <name>.npz
-    into `out` and returns their paths."""
+    (with the arrays of `saved` too, a dict) into `out` and returns their paths."""
     import matplotlib.pyplot as plt
 
     from ..viz.curves import median_band
@@ -47,7 +47,7 @@ def bands(out, name, curves, label, ylabel="rho (m)", extra=None):
     arrays = {"values": np.array(list(curves)), "errors": np.stack(list(curves.values()))}
     if extra:
         arrays["extra"] = np.stack(list(extra[0].values()))
-    np.savez_compressed(data, **arrays)
+    np.savez_compressed(data, **arrays, **(saved or {}))
     return png, data
 
 
