@@ -285,6 +285,7 @@ def pairs_where(fires, neighbours=False):
 
 
 PAIRS_WRONG = [
+    (lambda p, D, lam: S.stretched_pairs(p, D, lam)[:, ::-1], "smaller index first"),
     (pairs_where(lambda excess, lam: excess - lam < 0), "as printed"),
     (pairs_where(lambda excess, lam: abs(excess) > lam), "squeezed pairs"),
     (pairs_where(lambda excess, lam: excess > lam, neighbours=True), "neighbouring points"),
@@ -360,13 +361,24 @@ def most_played_starved(sums, squares, plays, n):
 
 CHOICE_WRONG = [
     (choice(lambda s, q, p, n: int(np.argmax(S.ucb1_normal_index(s, q, p, n)))), "played first"),
-    (choice(lambda s, q, p, n: int(np.argmax(s / p))), "mean alone"),
+    (choice(lambda s, q, p, n: int(np.argmax(s / p))), "cases right"),
     (
         choice(lambda s, q, p, n: int(np.argmin(S.ucb1_normal_index(s, q, p, n)))),
         "not the smallest",
     ),
-    (choice(most_played_starved), "played first"),
+    (choice(most_played_starved), "the least played"),
     (choice(lambda s, q, p, n: int(np.argmax(p))), "cases right"),
+    (choice(lambda s, q, p, n: int(np.argmin(p))), "cases right"),  # the least played, always
+    (
+        choice(
+            lambda s, q, p, n: (
+                int(np.flatnonzero(p < np.ceil(8 * np.log(n)))[0])
+                if np.any(p < np.ceil(8 * np.log(n)))
+                else 0
+            )
+        ),
+        "cases right",
+    ),
 ]
 
 PREDICTION_WRONG = [

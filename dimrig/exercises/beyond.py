@@ -329,14 +329,15 @@ CHOICE_POINTS = 1  # UCB1-Normal's whole rule: the starved arms first, then the 
 
 def _choice_cases():
     """(sums, squares, plays, what the case is): rounds early and late in a bandit's life,
-    the rewards of each arm exactly its mean and spread, so that the arm of the largest mean,
-    the arm of the largest index and arm 0 differ where an arm is played enough."""
+    the rewards of each arm exactly its mean and spread. Where every arm is played enough,
+    the arm of the largest index, of the largest mean, the least played and arm 0 are four
+    different arms; where one is starved, its index is the lowest."""
     cases = []
     for plays, means, what in (
-        ([40, 2, 40], [0.5, 0.1, 0.3], "one arm starved at round 83"),
-        ([200, 60, 200, 200], [0.5, 0.42, 0.1, 0.2], "every arm played enough, round 661"),
+        ([40, 30, 40], [0.5, 0.0, 0.3], "one arm starved at round 111, its index the lowest"),
+        ([400, 100, 60, 400], [0.6, 0.55, 0.2, 0.3], "every arm played enough, round 961"),
         ([5, 3, 3], [0.5, 0.1, 0.2], "early: two arms starved as much"),
-        ([120, 130, 50], [0.3, 0.35, 0.25], "every arm played enough, round 301"),
+        ([3, 9, 2, 9], [0.1, 0.5, 0.2, 0.4], "early: every arm starved, one less than the others"),
     ):
         plays, means = np.array(plays, dtype=float), np.array(means)
         spread = 0.3  # the rewards' standard deviation (n - 1 in the denominator)
@@ -370,12 +371,16 @@ def _one_choice(exercise, function, sums, squares, plays):
         return done
     diagnoses = []
     if len(starved):
-        diagnoses.append(
+        diagnoses += [
+            (
+                np.array(starved[0]),
+                "of the arms played too few times, play the least played (the first of a tie)",
+            ),
             (
                 np.array(best),
                 "an arm played fewer than ceil(8 ln n) times is played first, whatever its index",
-            )
-        )
+            ),
+        ]
     diagnoses += [
         (np.array(int(np.argmax(sums / plays))), "the mean alone never explores: add the bonus"),
         (np.array(int(np.argmin(index))), "play the largest index, not the smallest"),

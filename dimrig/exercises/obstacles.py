@@ -277,7 +277,9 @@ def _escape_cases():
     rng = np.random.default_rng(40)
     cases = []
     for count, what in ((1, "one obstacle"), (3, "three obstacles"), (5, "five obstacles")):
-        grip = rng.normal(size=(count, 3)) * 0.05
+        grip = (
+            rng.normal(size=(count, 3)) * 0.3
+        )  # far apart: the nearest gap is not the nearest point
         away = rng.normal(size=(count, 3))
         away *= rng.uniform(0.01, 0.3, size=(count, 1)) / np.linalg.norm(
             away, axis=1, keepdims=True

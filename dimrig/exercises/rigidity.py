@@ -311,7 +311,7 @@ def _geodesic_case(exercise, function, rest, edges):
             False,
             [
                 "some distances are inf: points not joined by an edge are still joined by a "
-                "path of edges; D is the length of the shortest one"
+                "path of edges, each edge running both ways; D is the length of the shortest"
             ],
         )
     hops = _hop_counts(len(rest), edges)

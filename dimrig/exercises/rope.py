@@ -96,7 +96,7 @@ def _rho_cases():
     rope = np.c_[np.linspace(0, 0.4, 8), 0.02 * np.sin(np.linspace(0, 3, 8)), np.zeros(8)]
     ring = cylinder_targets((0.1, 0.2), 0.15, 0.05)
     return [
-        ("a rope and the chapter's cylinder's lowest ring", rope, ring[ring[:, 2] < 0.02]),
+        ("a rope beside a cylinder's lowest targets", rope, ring[ring[:, 2] < 0.02]),
         ("more points than targets", rng.normal(size=(20, 3)), rng.normal(size=(5, 3))),
         ("more targets than points", rng.normal(size=(4, 3)), rng.normal(size=(30, 3))),
     ]

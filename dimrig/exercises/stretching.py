@@ -170,6 +170,7 @@ def _pair_case(exercise, function, points, D, lam):
             "(j = i + 1) were compared; Algorithm 1 checks every pair i < j",
         ),
         (both_ways, "each pair once, with i < j: you listed (j, i) too"),
+        (expected[:, ::-1], "list each pair as (i, j) with i < j, the smaller index first"),
         (
             _stretched(points, D, lam, lambda excess, lam: excess > 0),
             "pairs stretched by less than lambda are allowed: only E - D > lambda counts",

@@ -307,10 +307,13 @@ def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
         median = np.median(coverage[length], axis=0)
         reach = np.flatnonzero(median >= 100 * COVERS)
         said.append(
-            f"a radian counted as {100 * length:g} cm: the median coverage reaches "
-            f"{100 * COVERS:.0f} % "
-            + (f"at iteration {reach[0]}" if len(reach) else "never")
-            + f", coverage at the end "
+            f"a radian counted as {100 * length:g} cm: the median coverage "
+            + (
+                f"reaches {100 * COVERS:.0f} % at iteration {reach[0]}"
+                if len(reach)
+                else f"never reaches {100 * COVERS:.0f} %"
+            )
+            + ", coverage at the end "
             f"{median_range(coverage[length][:, -1], 0)} %, each gripper translating "
             f"{median_range(moved, 2)} mm and turning {median_range(turned, 2)} mrad a step"
         )
