@@ -3,7 +3,7 @@
 Which exercises a submission has comes from `REGISTRY` (data here, never from the
 submission): its chapter is the leading number of the file's name (`01-alice.ipynb`,
 `3_bob.ipynb`); a name without one gets the chapter whose registered functions it defines
-(all of them, and only one chapter may match). From the code cells only these are kept,
+(some of them, and only one chapter may match). From the code cells only these are kept,
 parsed with `ast` (lines starting with `%` or `!` are dropped first; a cell that still does
 not parse is skipped): top-level imports (except of `dimrig.exercises.solutions`), top-level
 assignments, read by the functions, of names whose values make no calls, and every top-level
@@ -163,15 +163,15 @@ def _assigns(node):
 
 
 def chapter_of(path, defined_names):
-    """The submission's chapter: its file name's leading number, else the one chapter whose
-    registered functions it all defines."""
+    """The submission's chapter: its file name's leading number, else the one chapter some of
+    whose registered functions it defines."""
     match = re.match(r"(\d+)(?!\d)", Path(path).name)
     if match and int(match.group(1)) in REGISTRY:
         return int(match.group(1))
     fits = [
         chapter
         for chapter, entries in REGISTRY.items()
-        if all(name in defined_names for _, name, _, _ in entries)
+        if any(name in defined_names for _, name, _, _ in entries)
     ]
     if len(fits) == 1:
         return fits[0]

@@ -150,8 +150,10 @@ def graded(tmp_path_factory):
 def test_one_row_per_submission_with_the_expected_points(graded):
     _, rows, _ = graded
     assert list(rows[0]) == grading.COLUMNS
-    by_name = {Path(row["submission"]).stem: row for row in rows}
-    assert len(by_name) == len(rows) == len(EXPECTED)
+    # chapter 1's first exercise (its second, geodesic_by_hand, is the chapter's stub here)
+    by_name = {Path(row["submission"]).stem: row for row in rows if row["exercise"] != "01.5"}
+    assert len(by_name) == len(EXPECTED)
+    assert len(rows) == 2 * len(EXPECTED) - 2  # two rows a chapter-1 notebook, one an error
     for name, points in EXPECTED.items():
         assert float(by_name[name]["points"]) == points, (name, by_name[name])
     assert float(by_name["01-right"]["max_points"]) == 1.0
@@ -196,7 +198,7 @@ def test_a_class_on_two_jobs(tmp_path):
     """A class of 6 (how long a class takes is measured in benchmarks/grade_class.py)."""
     for n in range(6):
         (tmp_path / f"01-student{n:02d}.ipynb").write_text(notebook_with(RIGHT))
-    rows = grade(tmp_path)
+    rows = [row for row in grade(tmp_path) if row["exercise"] == "01.1"]
     assert len(rows) == 6 and all(float(row["points"]) == 1.0 for row in rows)
 
 
@@ -208,7 +210,9 @@ def test_every_executor_gives_the_same_grades(tmp_path, executor):
     for name in ("01-right", "01-wrong", "01-raises"):
         (tmp_path / f"{name}.ipynb").write_text(notebook_with(SUBMISSIONS[name]))
     rows = grade(tmp_path, "--executor", executor)
-    points = {Path(row["submission"]).stem: float(row["points"]) for row in rows}
+    points = {
+        Path(r["submission"]).stem: float(r["points"]) for r in rows if r["exercise"] == "01.1"
+    }
     assert points == {name: EXPECTED[name] for name in ("01-right", "01-wrong", "01-raises")}
 
 

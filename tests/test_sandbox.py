@@ -76,7 +76,8 @@ def test_hostile_submissions_reach_nothing_and_the_honest_grade_stands(tmp_path)
         stopped.set()
         thread.join()
         listener.close()
-    by_name = {os.path.basename(row["submission"])[:-6]: row for row in rows}
+    # chapter 1's first exercise, the one the attacks sit in
+    by_name = {os.path.basename(r["submission"])[:-6]: r for r in rows if r["exercise"] == "01.1"}
     assert float(by_name["01-honest"]["points"]) == 1.0
     assert reached == [], "a submission reached a socket on the grader's loopback"
     assert (
@@ -117,7 +118,11 @@ def test_a_submission_cannot_forge_its_grade(tmp_path):
     (tmp_path / "01-forger.ipynb").write_text(notebook_with(FORGER))
     (tmp_path / "01-honest.ipynb").write_text(notebook_with(RIGHT))
     rows = grade(tmp_path, "--timeout", "5")
-    points = {os.path.basename(row["submission"]): float(row["points"]) for row in rows}
+    points = {
+        os.path.basename(row["submission"]): float(row["points"])
+        for row in rows
+        if row["exercise"] == "01.1"
+    }
     assert points == {"01-forger.ipynb": 0.0, "01-honest.ipynb": 1.0}, rows
 
 
