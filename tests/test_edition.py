@@ -45,8 +45,9 @@ def test_the_teachers_edition_answers_every_checked_exercise(tmp_path):
         teacher["cells"] = [c for c in teacher["cells"] if c not in answers]
         assert len(teacher["cells"]) == len(student["cells"]) + 1
         for _, name, checker, points in REGISTRY[int(path.name[:2])]:
-            # the stub fails in the student's edition; the answer passes in the teacher's
-            assert not getattr(exercises, checker)(_defined(student, name)).passed
+            # the stub earns nothing in the student's edition; the answer all in the teacher's
+            stub = getattr(exercises, checker)(_defined(student, name))
+            assert not stub.passed and stub.points == 0, (path.name, stub)
             verdict = getattr(exercises, checker)(_defined(teacher, name))
             assert verdict.passed and verdict.points == points, (path.name, verdict)
         changed = [a for a, b in zip(student["cells"], teacher["cells"][1:], strict=True) if a != b]

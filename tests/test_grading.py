@@ -59,16 +59,6 @@ def grade(folder, *options):
         return list(csv.DictReader(file))
 
 
-def test_every_chapter_handed_in_untouched_earns_no_point(tmp_path):
-    chapters = sorted(BOOK.glob("[0-9][0-9]-*.ipynb"))
-    for path in chapters:
-        (tmp_path / path.name).write_text(path.read_text())
-    rows = grade(tmp_path, "--timeout", "5")
-    assert len({row["submission"] for row in rows}) == len(chapters)
-    assert all(row["exercise"] != "-" and float(row["max_points"]) > 0 for row in rows), rows
-    assert [row for row in rows if float(row["points"]) != 0.0] == []
-
-
 def notebook_with(stub_source, extra_cells=()):
     """Chapter 1 with its stub replaced by `stub_source` and some cells appended."""
     notebook = json.loads(CHAPTER_1.read_text())

@@ -126,7 +126,7 @@ def test_a_killed_grader_leaves_no_worker_and_no_submission_running(tmp_path):
     below = []
     while time.monotonic() < deadline:  # until both submissions run their endless loop
         below = _descendants(grader.pid)
-        if sum(b"dimrig.grading import worker" in _command(pid) for pid in below) >= 2:
+        if sum(b"dimrig.answers import serve" in _command(pid) for pid in below) >= 2:
             break
         time.sleep(0.2)
     assert below, "the grader started nothing"
