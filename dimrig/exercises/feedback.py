@@ -10,6 +10,7 @@ that overruns the limit once is not run again on the exercise's other cases: one
 per answer, not one per case.
 """
 
+import abc
 import copy
 import multiprocessing
 import pickle
@@ -176,13 +177,13 @@ def _child(connection, function, args):
     connection.close()
 
 
-class AnswerElsewhere:
+class AnswerElsewhere(abc.ABC):
     """A reader's function that lives in another process (the grader's `dimrig.answers`):
     `run_answer` asks it for the outcome instead of running it here."""
 
+    @abc.abstractmethod
     def outcome(self, args, timeout):
         """What `run_answer` gives for function(*args) under `timeout` seconds."""
-        raise NotImplementedError
 
 
 # the answers that took longer than the limit, with that limit: not run again under it
