@@ -57,7 +57,7 @@ def measure(name, iterations, settle=None):
 
     import dimrig.experiments.cloth as experiment
     from dimrig.experiments.cloth import LAM, PAPER_SCALE, cloth_spreading
-    from dimrig.figures.runs import JITTER
+    from dimrig.figures.figure_runs import JITTER
     from dimrig.worlds import SimulationError
     from dimrig.worlds.bullet import BulletWorld
 

@@ -20,8 +20,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from dimrig.edition import BOOK, fill  # noqa: E402
-from dimrig.submission import REGISTRY  # noqa: E402
+from dimrig.course.edition import BOOK, fill  # noqa: E402
+from dimrig.course.submission import REGISTRY  # noqa: E402
 
 PAGE = os.sysconf("SC_PAGE_SIZE")
 

@@ -7,19 +7,19 @@ from .figures.cli import main as figures
 
 
 def grade(argv):
-    from .grading import main
+    from .course.grading import main
 
     return main(argv)
 
 
 def edition(argv):
-    from .edition import main
+    from .course.edition import main
 
     return main(argv)
 
 
 def site(argv):
-    from .site import main
+    from .course.site import main
 
     return main(argv)
 

@@ -9,8 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from dimrig import edition, exercises
-from dimrig.submission import REGISTRY
+from dimrig import exercises
+from dimrig.course import edition
+from dimrig.course.submission import REGISTRY
 
 
 def _defined(notebook, name):

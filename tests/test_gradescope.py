@@ -11,7 +11,7 @@ import zipfile
 import pytest
 from test_grading import RIGHT, SUBMISSIONS, notebook_with
 
-from dimrig import gradescope
+from dimrig.course import gradescope
 
 HOSTILE = (
     "import os\n\n\n"
@@ -64,7 +64,8 @@ def test_the_bundle_holds_the_scripts_and_this_dimrig(autograder):
     assert modes["setup.sh"] & 0o111 and modes["run_autograder"] & 0o111
     source = layout / "source" / gradescope.SOURCE
     here = gradescope.PROJECT / "dimrig"
-    assert (source / "dimrig" / "grading.py").read_bytes() == (here / "grading.py").read_bytes()
+    graded = ("course", "grading.py")
+    assert (source / "dimrig").joinpath(*graded).read_bytes() == here.joinpath(*graded).read_bytes()
     assert (source / "pyproject.toml").exists()
     assert not list(source.rglob("__pycache__"))
     for script in ("setup.sh", "run_autograder"):

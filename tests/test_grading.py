@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from dimrig import grading, submission
+from dimrig.course import grading, submission
 from dimrig.exercises import solutions
 
 BOOK = Path(__file__).resolve().parent.parent / "book"

@@ -66,14 +66,14 @@ def test_a_live_views_server_dies_with_its_kernel():
     assert not left, "the meshcat server outlived its kernel"
 
 
-def test_a_sweeps_pool_workers_die_with_their_owner():
+def test_a_run_pools_workers_die_with_their_owner():
     parent, children = _owner(
         """
         import time
-        from dimrig.figures import sweeps
-        executor = sweeps.make_executor("process", 2)
-        runs = [sweeps.Run("helpers:nap", {"seconds": 600}) for _ in range(2)]
-        futures = [executor.submit(sweeps._call, run) for run in runs]
+        from dimrig import runs as dimrig_runs
+        executor = dimrig_runs.make_executor("process", 2)
+        naps = [dimrig_runs.Run("helpers:nap", {"seconds": 600}) for _ in range(2)]
+        futures = [executor.submit(dimrig_runs._call, nap) for nap in naps]
         time.sleep(1.0)  # the workers have started and are busy
         print(*executor._processes, flush=True)
         time.sleep(600)
@@ -126,7 +126,7 @@ def test_a_killed_grader_leaves_no_worker_and_no_submission_running(tmp_path):
     below = []
     while time.monotonic() < deadline:  # until both submissions run their endless loop
         below = _descendants(grader.pid)
-        if sum(b"dimrig.answers import serve" in _command(pid) for pid in below) >= 2:
+        if sum(b"dimrig.course.answers import serve" in _command(pid) for pid in below) >= 2:
             break
         time.sleep(0.2)
     assert below, "the grader started nothing"

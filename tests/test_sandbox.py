@@ -12,7 +12,7 @@ import pytest
 from helpers import processes
 from test_grading import RIGHT, grade, notebook_with
 
-from dimrig import grading, sandbox
+from dimrig.course import grading, sandbox
 
 needs_bwrap = pytest.mark.skipif(
     not sandbox.available() and not os.environ.get("CI"),

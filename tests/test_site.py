@@ -9,7 +9,7 @@ import subprocess
 import pytest
 from helpers import CHROMIUM, needs_chromium
 
-from dimrig import site
+from dimrig.course import site
 
 pytest.importorskip("jupyter_book")
 

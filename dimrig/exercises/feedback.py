@@ -178,7 +178,7 @@ def _child(connection, function, args):
 
 
 class AnswerElsewhere(abc.ABC):
-    """A reader's function that lives in another process (the grader's `dimrig.answers`):
+    """A reader's function that lives in another process (the grader's `dimrig.course.answers`):
     `run_answer` asks it for the outcome instead of running it here."""
 
     @abc.abstractmethod

@@ -18,6 +18,8 @@ from ..tuning import run_experiment
 from ..worlds import BulletRope
 from ..worlds.arm import ArmRope
 
+ROPE_STEP = 0.003  # metres: the clamp alpha of the rope's runs, so that alpha * beta < 1
+
 
 def rope_winding(
     *,
@@ -29,7 +31,7 @@ def rope_winding(
     cylinder_center=CYLINDER_CENTER,
     lam=0.005,
     beta=200.0,
-    alpha=0.003,
+    alpha=ROPE_STEP,
     covered=0.01,
     jitter=0.0,
     model=None,
@@ -94,7 +96,7 @@ def arm_winding(
     seed=0,
     lam=0.005,
     beta=200.0,
-    alpha=0.003,
+    alpha=ROPE_STEP,
     base=None,
     world=None,
     progress=None,

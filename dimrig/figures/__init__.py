@@ -3,7 +3,7 @@
 Each figure of the paper is listed here with its caption, the runs it needs and how it is
 drawn from them; each group's runs and drawing are in its module (planar: Fig. 1, rope:
 Figs. 2-4, cloth: Figs. 5 and 7, users: Figs. 6 and 8, beyond: ext1 and ext2, jacobians:
-ext3), the command line in `cli`. Runs are `dimrig.figures.sweeps.Run`s: cached by a hash of
+ext3), the command line in `cli`. Runs are `dimrig.runs.Run`s: cached by a hash of
 everything that determines them, computed on a process pool (or Dask) with a progress bar,
 so that an interrupted `make figures` resumes where it stopped and a second one only redraws.
 Curves are over several seeds (`runs.SEEDS`): the sensor noise differs by seed, and so does
@@ -31,6 +31,7 @@ from .cloth import (
     fig7_runs,
     lambda_paper_runs,
 )
+from .figure_runs import FD_SEEDS, JITTER, SEEDS
 from .jacobians import draw_ext3, model_runs
 from .planar import draw_fig1, fig1_runs
 from .rope import (
@@ -43,7 +44,6 @@ from .rope import (
     race,
     winding_speed,
 )
-from .runs import FD_SEEDS, JITTER, SEEDS
 from .users import draw_fig6, draw_fig8, fig6_runs, fig8_runs
 
 __all__ = ["FD_SEEDS", "FIGURES", "JITTER", "SEEDS", "Figure", "main", "race", "winding_speed"]

@@ -3,9 +3,9 @@ measured (ext2, chapter 11)."""
 
 import numpy as np
 
-from . import sweeps
+from ..runs import Run
+from .figure_runs import FD_SEEDS, SEEDS, rope_run, spreading_run
 from .output import median_range, save
-from .runs import FD_SEEDS, SEEDS, rope_run, spreading_run
 
 TUNERS = ["fit", "ucb1", "kalman"]
 ROPE_KS = [4.0, 10.0, 40.0]  # Fig. 3's lowest and highest, and the paper's
@@ -101,7 +101,7 @@ FD_SIZES = {False: [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2], True: [1e-4, 3e-3, 3e-2
 def fd_runs(quick):
     """The finite-difference study, on the rope and the cloth, every seed of FD_SEEDS."""
     return [
-        sweeps.Run(
+        Run(
             "dimrig.experiments:finite_difference_study",
             {"which": which, "sizes": FD_SIZES[quick], "history": 3 if quick else 10, "seed": s},
         )

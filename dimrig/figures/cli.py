@@ -6,7 +6,8 @@ import sys
 from importlib import resources
 from pathlib import Path
 
-from . import FIGURES, sweeps
+from ..runs import Cache, ExecutorError, RunsFailed, cached, compute, make_executor
+from . import FIGURES
 from .output import torn
 
 
@@ -121,11 +122,11 @@ def main(argv=None):
     matplotlib.use("Agg")  # files only, no display: set once, before any figure is made
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    cache = sweeps.Cache(args.cache)
+    cache = Cache(args.cache)
     made, fresh = {}, set()  # fresh: runs computed in this invocation, forced only once
     try:
-        executor = sweeps.make_executor(args.executor, args.jobs)
-    except sweeps.ExecutorError as error:
+        executor = make_executor(args.executor, args.jobs)
+    except ExecutorError as error:
         parser.error(str(error))
     with executor:  # entered at once: nothing can fail between making it and closing it
         wanted = [figure for figure in FIGURES if figure.name in args.only]
@@ -135,7 +136,7 @@ def main(argv=None):
         everything = [run for figure in wanted for run in figure.runs(args.quick)]
         failed = None
         try:
-            sweeps.compute(
+            compute(
                 everything,
                 executor=executor,
                 cache=cache,
@@ -144,14 +145,14 @@ def main(argv=None):
                 progress="runs",
                 keep=False,
             )
-        except sweeps.RunsFailed as error:  # draw what can be drawn, then say what failed
+        except RunsFailed as error:  # draw what can be drawn, then say what failed
             failed = error
             print(f"{error}; the figures whose runs are all done are drawn", file=sys.stderr)
         for figure in wanted:
-            if failed is not None and not sweeps.cached(figure.runs(args.quick), cache):
+            if failed is not None and not cached(figure.runs(args.quick), cache):
                 print(f"{figure.name}: not drawn, some of its runs failed", file=sys.stderr)
                 continue
-            results = sweeps.compute(
+            results = compute(
                 figure.runs(args.quick),
                 executor=executor,
                 cache=cache,

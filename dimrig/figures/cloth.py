@@ -6,12 +6,11 @@ from functools import partial
 
 import numpy as np
 
-from ..experiments.cloth import COVERED, PAPER_SCALE
+from ..experiments.cloth import COVERED, PAPER_SCALE, table_clearance
 from ..experiments.cloth import LAM as LAM_DEFAULT
 from ..loop import Converged
 from ..scenes import BULLET_UNIT, TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
-from .output import bands, median_range, save
-from .runs import (
+from .figure_runs import (
     CLAMP_PAPER_SEEDS,
     PAPER_CAP,
     PAPER_SEEDS,
@@ -21,6 +20,7 @@ from .runs import (
     held,
     spreading_run,
 )
+from .output import bands, median_range, save
 
 fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
 COVERS = 0.85  # a cloth covers the table, as the paper's did, when 85 % of its targets are
@@ -85,7 +85,6 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
     from table points to their closest cloth points, a replay page (one frame in `every`),
     and numbers over seeds. `stem` ends the files' names; `covered` is the runs' coverage
     radius and `seeds` their seeds."""
-    from ..experiments import table_clearance
     from ..viz.replay import save_replay
     from ..viz.snapshots import coverage_lines, snapshot_strip
 
@@ -214,10 +213,12 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
         curves,
         lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
         extra=(coverage, "table covered (%)"),
-        # each run's largest strain and length, noise level by noise level, seed by seed
+        # each run's largest strain, length and closest approach of a gripper to the table,
+        # noise level by noise level, seed by seed
         saved=dict(
             stretch=held([h.stretch for h in results]),
             lengths=np.array([len(h) for h in results]),
+            clearance=np.array([table_clearance(h).min() for h in results]),
         ),
     )
     finals = ", ".join(

@@ -4,8 +4,8 @@ bandit choosing among them, on rope winding and cloth spreading."""
 import numpy as np
 
 from .. import models
+from .figure_runs import SEEDS, rope_run, spreading_run
 from .output import median_range, save
-from .runs import SEEDS, rope_run, spreading_run
 
 PAPER = None  # the experiments' own model: the paper's diminishing rigidity at their k
 LEARNED = [

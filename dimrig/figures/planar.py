@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from . import sweeps
+from ..runs import Run
 from .output import save
 
 
@@ -10,7 +10,7 @@ def fig1_runs(quick):
     """The planar rope's end dragged sideways, then towed lengthwise."""
     steps = 4 if quick else 8
     return [
-        sweeps.Run("dimrig.experiments:rigidity_profile", {"twist": twist, "steps": steps})
+        Run("dimrig.experiments:rigidity_profile", {"twist": twist, "steps": steps})
         for twist in ([0.0, 0.01, 0.0, 0.0, 0.0, 0.0], [-0.01, 0.0, 0.0, 0.0, 0.0, 0.0])
     ]
 

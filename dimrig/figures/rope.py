@@ -3,9 +3,10 @@ iteration for k, and for the sensor noise."""
 
 import numpy as np
 
+from ..experiments.rope import ROPE_STEP
 from ..scenes import CYLINDER, FLOOR, ROPE_RADIUS, cylinder_targets
+from .figure_runs import SEEDS, by_value, every_seed, rope_run
 from .output import bands, listed, median_range, save
-from .runs import SEEDS, by_value, every_seed, rope_run
 
 fig2_runs = every_seed(rope_run)  # the same runs as Fig. 4's 0 mm
 
@@ -96,11 +97,26 @@ def race(times):
     return fastest, tied, every, some, never
 
 
+def at_clamp(histories, alpha=ROPE_STEP):
+    """The share of each run's commands that the step clamp cut to its length `alpha`
+    (Algorithm 3; the rope's runs step at most `ROPE_STEP`): near 1, the gripper moves at full
+    speed nearly every step."""
+    return np.array(
+        [np.mean(np.isclose(np.linalg.norm(h.commands, axis=(1, 2)), alpha)) for h in histories]
+    )
+
+
 def draw_fig3(out, quick, results):
     """Fig. 3: rho against iteration for k from 4 to 40 per metre (0.2 to 2.0 per unit)."""
     ks, seeds = _ks(quick), SEEDS[quick]
     curves = by_value(ks, results, seeds)
-    png, data = bands(out, "fig3-rope-winding-k", curves, lambda k: f"k = {k:.0f} /m")
+    png, data = bands(
+        out,
+        "fig3-rope-winding-k",
+        curves,
+        lambda k: f"k = {k:.0f} /m",
+        saved={"at_clamp": at_clamp(results).reshape(len(ks), len(seeds))},
+    )
     T = curves[ks[0]].shape[1]
     lowest = ks[0]
 

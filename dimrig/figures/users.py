@@ -3,8 +3,8 @@ compensation (chapter 9)."""
 
 import numpy as np
 
+from .figure_runs import experiment_run
 from .output import save
-from .runs import experiment_run
 
 # The scripted user's pace in Fig. 6, full and quick: (its pause after each move in
 # iterations, its speed in metres an iteration); quick is twice the speed, half the pauses.

@@ -1,4 +1,4 @@
-"""The runs behind the figures: the seeds, the runs' lengths, and the `sweeps.Run`s of the
+"""The runs behind the figures: the seeds, the runs' lengths, and the `dimrig.runs.Run`s of the
 experiments that several figures share.
 
 Curves are over several seeds: the sensor noise differs by seed, and so does where the
@@ -7,7 +7,7 @@ object is first laid (`JITTER`, a few millimetres), so that noise-free runs vary
 
 import numpy as np
 
-from . import sweeps
+from ..runs import Run
 
 SEEDS = {False: [0, 1, 2, 3, 4], True: [0, 1]}  # full, quick: Figs. 2-5, 7 and ext1
 FD_SEEDS = {False: [0, 1, 2], True: [0, 1]}  # ext2: each of its studies restarts a world 60 times
@@ -25,7 +25,7 @@ def experiment_run(name, short, **kwargs):
     full or `short`) unless `kwargs` give one, spelled out so that the cache key holds it."""
     if name in ITERATIONS and "iterations" not in kwargs:
         kwargs["iterations"] = ITERATIONS[name][bool(short)]
-    return sweeps.Run(f"dimrig.experiments:{name}", kwargs)
+    return Run(f"dimrig.experiments:{name}", kwargs)
 
 
 def _k(k):

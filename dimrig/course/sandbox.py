@@ -19,7 +19,7 @@ import tempfile
 from functools import cache
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parent  # dimrig: bound alone, not the clone that holds it
+PACKAGE = Path(__file__).resolve().parents[1]  # dimrig: bound alone, not the clone that holds it
 UNCONFINED = (
     "not isolated: bwrap (Debian's bubblewrap) is not available here, so a submission runs "
     "with the grader's rights: it can use the network, read and write any path it names "

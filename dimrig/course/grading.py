@@ -1,10 +1,10 @@
 """`python -m dimrig grade NOTEBOOK...`: grade a class's notebooks with the chapters' checkers.
 
 What of each submission counts (its chapter, and the code that defines its answers) is
-decided in `dimrig.submission`. The checkers run here, in the grader; the submission's code
-runs in a process of its own (`dimrig.answers`): an empty scratch folder for its HOME and
+decided in `dimrig.course.submission`. The checkers run here, in the grader; the submission's code
+runs in a process of its own (`dimrig.course.answers`): an empty scratch folder for its HOME and
 TMPDIR, CPU-time, address-space and file-size limits, `--timeout` seconds a call, and the
-sandbox of `dimrig.sandbox` (bwrap: no network, nothing writable but its scratch folder and a
+sandbox of `dimrig.course.sandbox` (bwrap: no network, nothing writable but its scratch folder and a
 private /tmp, none of the teacher's files visible, its own process ids) where bwrap is
 available. What it sends back is only its functions' return values: it cannot touch the
 checker or the grade. A submission that crashes or overruns loses the points of the answer
@@ -17,11 +17,12 @@ import json
 import sys
 from pathlib import Path
 
-from . import exercises, gradescope, sandbox
+from .. import exercises
+from ..exercises import feedback
+from ..exercises.feedback import points_text
+from ..runs import ExecutorError, make_executor
+from . import gradescope, sandbox
 from .answers import Answers
-from .exercises import feedback
-from .exercises.feedback import points_text
-from .figures import sweeps
 from .submission import REGISTRY, NotGradable, chapter_of, extract
 
 COLUMNS = ["submission", "exercise", "points", "max_points", "feedback"]
@@ -166,8 +167,8 @@ def main(argv=None):
     if not sandbox.available():
         print(sandbox.UNCONFINED, file=sys.stderr)
     try:
-        executor = sweeps.make_executor(args.executor, args.jobs)
-    except sweeps.ExecutorError as error:
+        executor = make_executor(args.executor, args.jobs)
+    except ExecutorError as error:
         parser.error(str(error))
     with executor:
         # absolute paths, for workers started elsewhere; the rows name them as they were given

@@ -2,7 +2,7 @@
 decide the points, run in the grader and call them from there.
 
 `Answers(code, timeout)` starts the process: a fresh interpreter, in the sandbox of
-`dimrig.sandbox` where it is available, that runs the kept code (imports, constants, `def`s)
+`dimrig.course.sandbox` where it is available, that runs the kept code (imports, constants, `def`s)
 and then serves calls. `answers.function(name)` is what a checker gets in place of the
 student's function: calling it sends the arguments over a pipe and brings back the outcome
 (`dimrig.exercises.feedback.run_answer`'s). Nothing the student's code does can reach the
@@ -28,11 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..exercises.feedback import AnswerElsewhere
+from ..lifetime import child_environment
 from . import sandbox
-from .exercises.feedback import AnswerElsewhere
-from .lifetime import child_environment
 
-ROOT = str(Path(__file__).resolve().parent.parent)  # the folder that holds `dimrig`
+ROOT = str(Path(__file__).resolve().parents[2])  # the folder that holds `dimrig`
 MEMORY_LIMIT = 4 * 2**30  # bytes of address space the process may map
 FILE_LIMIT = 256 * 2**20  # bytes in any one file it writes
 REPLY_LIMIT = 64 * 2**20  # bytes of one reply: larger is refused
@@ -81,7 +81,7 @@ class Answers:
             env = child_environment(env)  # this process's PID to watch
         boot = (
             "import sys; sys.path[:] = [p for p in sys.path if p];"
-            f" sys.path.insert(0, {ROOT!r}); from dimrig.answers import serve; serve()"
+            f" sys.path.insert(0, {ROOT!r}); from dimrig.course.answers import serve; serve()"
         )
         self._log = open(Path(self._folder.name) / "stderr.txt", "wb")  # the student's prints
         python = [sys.executable, "-I", "-c", boot]
@@ -274,8 +274,8 @@ def _reply(outcome):
 def serve():
     """The answers' process: run the kept code, report what it defines, then answer calls
     until the grader closes the pipe."""
-    from .exercises import feedback
-    from .lifetime import PARENT, die_with_parent
+    from ..exercises import feedback
+    from ..lifetime import PARENT, die_with_parent
 
     die_with_parent(os.environ.get(PARENT))
     requests = sys.stdin.buffer

@@ -19,11 +19,11 @@ import sys
 import time
 from pathlib import Path
 
-from .exercises import solutions
+from ..exercises import solutions
 from .submission import REGISTRY
 
-BOOK = Path(__file__).resolve().parent.parent / "book"
-ANSWERS = Path(__file__).resolve().parent / "exercises" / "answers"
+BOOK = Path(__file__).resolve().parents[2] / "book"
+ANSWERS = Path(__file__).resolve().parents[1] / "exercises" / "answers"
 NOTICE = (
     "**Teacher's edition.** The checked exercises' answers are filled in below, from "
     "`dimrig.exercises.solutions`; do not hand this copy out."

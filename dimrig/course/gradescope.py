@@ -18,7 +18,7 @@ from pathlib import Path
 
 from . import sandbox
 
-PROJECT = Path(__file__).resolve().parents[1]
+PROJECT = Path(__file__).resolve().parents[2]
 SOURCE = "dimrig-source"  # the folder of the bundle that holds the project
 
 SETUP = """#!/usr/bin/env bash

@@ -1,20 +1,24 @@
-"""Sweeps of runs for `make figures`: cached by what determines them, run on any Executor.
+"""Runs: one call of an experiment, cached by what determines it, run on any Executor.
 
 A `Run` names a function by its import path ("dimrig.experiments:rope_winding") and the
 keywords to call it with. Its result is cached under a hash of everything that determines
-it: the function, the keywords (seed included), the source of the code that computes it and
-the versions of the numerical packages. A result is written to a temporary file and renamed
+it: the function, the keywords (seed included), the code the function runs (its module and
+every dimrig module that one imports, as syntax without comments or docstrings) and the
+versions of the numerical packages. A result is written to a temporary file and renamed
 into place, so an interrupted sweep leaves only whole results behind, and the next one
 computes only what is missing. Runs go through a `concurrent.futures.Executor`: in this
 process, a local pool of spawned processes, or Dask (a LocalCluster here, or a scheduler elsewhere).
+The figures (`make figures`), the chapters and the grader use it.
 """
 
+import ast
 import hashlib
 import importlib
 import json
 import multiprocessing
 import os
 import pickle
+import sys
 import tempfile
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -22,28 +26,10 @@ from functools import cache
 from importlib import metadata
 from pathlib import Path
 
-from ..lifetime import die_with_parent
+from .lifetime import die_with_parent
 
 PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
-ROOT = Path(__file__).resolve().parents[1]  # the dimrig package
-# What does not change what a run computes, by its first part below ROOT: the figures
-# (drawing, the command line, this module), viewing, the exercises and grading, the teacher's
-# edition, the site, the chapters' switch and the helpers' lifetime.
-NOT_COMPUTING = (
-    "figures",
-    "__main__.py",
-    "viz",
-    "exercises",
-    "grading.py",
-    "submission.py",
-    "edition.py",
-    "site.py",
-    "notebook.py",
-    "lifetime.py",
-    "sandbox.py",
-    "gradescope.py",
-    "answers.py",
-)
+PACKAGE = Path(__file__).resolve().parent  # dimrig
 # The process pool's start method, chosen rather than left to the platform: fork() in a
 # parent with threads may deadlock (Python 3.13 warns, 3.14 no longer defaults to it). Spawn:
 # each worker starts a fresh interpreter and imports the run's function by name (`_call` and
@@ -81,10 +67,17 @@ class Run:
         what = {
             "function": self.function,
             "kwargs": self.kwargs,
-            "code": code_version(),
+            "code": code_version(self.defined_in()),
             "packages": {name: _version(name) for name in PACKAGES},
         }
         return hashlib.sha256(json.dumps(what, sort_keys=True).encode()).hexdigest()[:24]
+
+    def defined_in(self):
+        """The dotted name of the module that defines the function (a package may only
+        re-export it: "dimrig.experiments:rope_winding" is defined in dimrig.experiments.rope)."""
+        module, name = self.function.split(":")
+        function = getattr(importlib.import_module(module), name, None)  # None: fails when run
+        return getattr(function, "__module__", None) or module
 
     def __call__(self):
         module, name = self.function.split(":")
@@ -99,24 +92,93 @@ def _version(package):
 
 
 @cache
-def code_version():
-    """A hash of the source of every dimrig module that computes results."""
-    return source_version(ROOT)
+def code_version(module, root=PACKAGE):
+    """A hash of the code that `module` (a dotted name) runs: its own source and that of every
+    module of dimrig it takes something from, in an import at the top or inside a function,
+    and theirs in turn (`from .. import run` takes from dimrig's __init__, and so from what
+    that imports). `root` is the dimrig package (a copy of it, in the tests). Each module
+    counts as its syntax tree without docstrings, so that editing a comment or a docstring,
+    or a module that no run imports (a figure's drawing, the grader), changes no key.
 
-
-def source_version(root):
-    """A hash of the source of every module below the folder `root` (a copy of dimrig) but
-    those in `NOT_COMPUTING`, which is matched against each path's first part below `root`:
-    a module name ("__main__.py") or a subpackage ("figures", "viz")."""
-    root = Path(root)
+    >>> code_version("dimrig.solve") == code_version("dimrig.solve")
+    True
+    >>> code_version("dimrig.solve") != code_version("dimrig.controller")
+    True
+    """
     digest = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
-        relative = path.relative_to(root)
-        if relative.parts[0] in NOT_COMPUTING:
-            continue
-        digest.update(str(relative).encode())
-        digest.update(path.read_bytes())
+    for name, path in sorted(_imported_closure(module, Path(root)).items()):
+        digest.update(name.encode())
+        digest.update(_code_of(path).encode())
     return digest.hexdigest()[:16]
+
+
+def _source_file(name, root):
+    """The file of dimrig's module `name` below `root`, or None for a name that is no module
+    (an imported function)."""
+    folder = root.joinpath(*name.split(".")[1:])
+    for path in (folder.with_suffix(".py"), folder / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _imported_closure(module, root):
+    """{module name: file} of `module` and every dimrig module it imports, transitively. A
+    module outside dimrig (a test's helper) counts itself and the dimrig it imports."""
+    loaded = sys.modules.get(module)
+    if module.split(".")[0] == "dimrig":
+        start = _source_file(module, root)
+    else:
+        start = Path(loaded.__file__) if getattr(loaded, "__file__", None) else None
+    if start is None:
+        raise ValueError(f"module must name a module with a source file, got {module!r}")
+    found, waiting = {module: start}, []
+    waiting.extend(_imports(start, module, start.name == "__init__.py", root))
+    while waiting:
+        name = waiting.pop()
+        if name in found or name.split(".")[0] != "dimrig":
+            continue
+        path = _source_file(name, root)
+        if path is None:
+            continue
+        found[name] = path
+        waiting.extend(_imports(path, name, path.name == "__init__.py", root))
+    return found
+
+
+def _imports(path, name, is_package, root):
+    """The dotted names of the modules that the module at `path` (named `name`) takes
+    something from, relative imports resolved: for `from x import y`, x.y where y is a module
+    of dimrig, else x (y is then a name defined in x)."""
+    package = name if is_package else name.rpartition(".")[0]
+    names = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names.extend(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                parts = package.split(".")
+                stem = ".".join(parts[: len(parts) - node.level + 1] + [node.module or ""][:1])
+                stem = stem.rstrip(".")
+            else:
+                stem = node.module
+            for alias in node.names:
+                submodule = f"{stem}.{alias.name}"
+                is_module = stem.split(".")[0] == "dimrig" and _source_file(submodule, root)
+                names.append(submodule if is_module else stem)
+    return names
+
+
+def _code_of(path):
+    """The module at `path` as its syntax tree without docstrings (comments are not in it)."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+                if isinstance(body[0].value.value, str):
+                    node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False)
 
 
 class Cache:
@@ -340,7 +402,7 @@ class _NoBar:
 
 
 def _bar(total, label):
-    from ..notebook import unattended
+    from .notebook import unattended
 
     if not label or unattended():
         return _NoBar()  # nobody watches a page being built: the line of counts stays
@@ -351,7 +413,9 @@ def _bar(total, label):
     return tqdm(total=total, desc=label, unit="run", leave=False)
 
 
-PROJECT_CACHE = ROOT.parent / ".cache" / "runs"  # where `make figures` keeps its runs, by default
+PROJECT_CACHE = (
+    PACKAGE.parent / ".cache" / "runs"
+)  # where `make figures` keeps its runs, by default
 
 
 def cached(runs, cache=None):
@@ -366,7 +430,7 @@ def for_chapter(runs, progress, short_iterations):
     reads, from the cache that `make figures` and `make site` fill (`.cache/runs` in the
     project), the missing ones computed on a process pool, one job per core, with a progress
     bar. In the tests, each run shortened to `short_iterations` and computed here, uncached."""
-    from ..notebook import test_mode
+    from .notebook import test_mode
 
     if test_mode():
         short = [Run(run.function, {**run.kwargs, "iterations": short_iterations}) for run in runs]
