@@ -12,11 +12,12 @@ import numpy as np
 from . import _checks
 from .avoidance import blend_avoidance
 from .controller import Controller
+from .interfaces import JOINTS, Controlling
 from .jacobian import geodesic_distances, point_jacobian_unchecked
 from .solve import apply_pseudo_inverse
 
 
-class ArmController:
+class ArmController(Controlling):
     """Joint steps for an arm holding the object with one gripper.
 
     `controller` is a `Controller` for the object (its D, grasp, k, lam, beta, alpha and
@@ -28,12 +29,12 @@ class ArmController:
     clamp: the gripper moves at most alpha, a joint at most `max_joint_step`.
     """
 
-    dofs = np.array(["joints"])  # what it commands: run() checks the world takes the same
+    dofs = np.array(JOINTS)  # what it commands, joint steps: run() checks the world takes them
 
     def __init__(self, controller, arm_jacobian, joints, limits, max_joint_step=0.05):
         if controller.n_grippers != 1:
             raise ValueError(f"an arm has one gripper; the controller has {controller.n_grippers}")
-        if getattr(controller.model, "learns", True):
+        if controller.model.learns:
             raise ValueError(
                 "controller: its model learns from twists, and an arm's commands are joint "
                 "steps; give the arm's controller the paper's model (a number k)"
@@ -62,6 +63,10 @@ class ArmController:
 
     # what run() reads of a controller
     n_grippers = 1
+
+    @property
+    def grasped(self):
+        return self.controller.grasped
 
     @property
     def stretch_limits(self):

@@ -4,13 +4,14 @@ import numpy as np
 
 from . import _checks
 from .avoidance import PUSHES, avoid_obstacle_unchecked
+from .interfaces import Controlling, JacobianModel
 from .jacobian import geodesic_distances
 from .models import DiminishingRigidity
 from .solve import apply_pseudo_inverse, clamp_step_unchecked
 from .stretching import StretchLimits
 
 
-class Controller:
+class Controller(Controlling):
     """Algorithm 3's body: the gripper twists that move the points along `desired`.
 
     D is the (P, P) matrix of natural-state geodesic distances, `grasped` one index array
@@ -77,14 +78,14 @@ class Controller:
             None if self.radian_length == 1.0 else np.where(self.moving < 3, 1.0, radian_length)
         )
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
-        if hasattr(k, "jacobian"):
+        if isinstance(k, JacobianModel):
             if self.rotation_scale != 1.0 or self.lever != "grasp":
                 raise ValueError(
                     "rotation_scale and lever shape the paper's Jacobian, built from a number "
                     "k; a model given as k has its own (models.DiminishingRigidity takes them)"
                 )
-            self.rotation_scale = getattr(k, "rotation_scale", self.rotation_scale)
-            self.lever = getattr(k, "lever", self.lever)
+            if isinstance(k, DiminishingRigidity):
+                self.rotation_scale, self.lever = k.rotation_scale, k.lever
             self.model = k
         else:
             self.model = DiminishingRigidity(
@@ -124,12 +125,12 @@ class Controller:
 
     @model.setter
     def model(self, model):
-        if not (hasattr(model, "jacobian") and hasattr(model, "observe")):
+        if not isinstance(model, JacobianModel):
             raise ValueError(
-                f"model must have jacobian(points, gripper_poses) and observe(...) "
-                f"(see dimrig.models), got {type(model).__name__}"
+                f"model must be a Jacobian model (dimrig.interfaces.JacobianModel: jacobian, "
+                f"observe, n_points, n_grippers, grasped, k, learns), got {type(model).__name__}"
             )
-        if getattr(model, "n_grippers", self.n_grippers) != self.n_grippers:
+        if model.n_grippers != self.n_grippers:
             raise ValueError(
                 f"model must be for {self.n_grippers} grippers, got one for {model.n_grippers}"
             )
@@ -146,11 +147,11 @@ class Controller:
     def k(self):
         """The rigidity rate of Eq. 4 (NaN for a model without one); setting it (a tuner
         does) recomputes the rigidity."""
-        return float(getattr(self._model, "k", np.nan))
+        return float(self._model.k)
 
     @k.setter
     def k(self, k):
-        if not hasattr(self._model, "k"):
+        if not isinstance(self._model, DiminishingRigidity):
             raise ValueError(f"k: the controller's model, {type(self._model).__name__}, has none")
         self._model.k = k
 

@@ -167,13 +167,11 @@ def run(
             "tuner: a tuner fits k to what the controller's own grippers did, so it needs a "
             "Controller and no user (the user's motion would be put down to the robot)"
         )
-    if user is not None and getattr(controller.model, "learns", True):
+    if user is not None and controller.model.learns:
         raise ValueError(
             "user: a model that learns from the motion would put the user's moves down to "
             "the robot's grippers; use the paper's model (a number k) with a user"
         )
-    if stop is not None and not hasattr(task, "coverage"):
-        raise ValueError("stop: a stop rule reads the task's coverage; this task has none")
     rng = np.random.default_rng(seed)
     U = 0 if user is None else user.n_grippers
     G = U + controller.n_grippers
@@ -223,8 +221,9 @@ def run(
             [np.inf if pair is None else np.linalg.norm(np.subtract(*pair)) for pair in closest]
         )
         rows["stretch"].append(controller.stretch_limits.strain(true_points))
-        coverage = getattr(task, "coverage", None)
-        rows["coverage"].append(np.nan if coverage is None else coverage(true_points, true_targets))
+        rows["coverage"].append(task.coverage(true_points, true_targets))
+        if stop is not None and np.isnan(rows["coverage"][0]):
+            raise ValueError("stop: a stop rule reads the task's coverage; this task has none")
         rows["commands"].append(qdot)
         rows["k"].append(controller.k)
 

@@ -3,7 +3,7 @@
 The controller needs J, the (3P, 6G) map from the grippers' twists to the points' motion
 (dP = J dq, Section IV). The paper approximates it by diminishing rigidity; the authors' lab
 later compared it with models that correct it from what the object did (McConachie and
-Berenson, WAFR 2016). Each model has the same two methods:
+Berenson, WAFR 2016). Each model meets `dimrig.interfaces.JacobianModel`; its two methods:
 
 - `jacobian(points, gripper_poses)` -> (3P, 6G), its J for the sensed state;
 - `observe(points_before, gripper_poses_before, twists, points_after)`, told after each move
@@ -16,12 +16,13 @@ and `dimrig.run` tells the controller's model every move.
 import numpy as np
 
 from . import _checks
+from .interfaces import JacobianModel
 from .jacobian import closest_grasped, jacobian_unchecked, rigidity_unchecked
 
 KINDS = ("rigidity", "adaptive", "least_squares")  # the names of `from_spec`
 
 
-class DiminishingRigidity:
+class DiminishingRigidity(JacobianModel):
     """The paper's model, Eqs. 3-8, with one rate for translation and one for rotation.
 
     The translation columns of block (i, g) are w(i, g) I with w = exp(-k d(i, g)) (Eqs. 4-5);
@@ -95,6 +96,10 @@ class DiminishingRigidity:
     def n_grippers(self):
         return len(self._grasped)
 
+    @property
+    def n_points(self):
+        return len(self.D)
+
     def jacobian(self, points, gripper_poses):
         """J~(q) of Eqs. 5-8 for the sensed points and gripper poses: (3P, 6G)."""
         points, gripper_poses = _state(points, gripper_poses, len(self.D), self.n_grippers)
@@ -115,16 +120,17 @@ class DiminishingRigidity:
         """Diminishing rigidity is fixed by D, k and the grasp: a move changes nothing."""
 
 
-class _Learned:
+class _Learned(JacobianModel):
     """What the learning models share: the model or matrix they start from, and the check of
     what they are told after a move. A move of less than `least` (the length of dq, metres
     and radians) is skipped: over a tiny dq, the sensor's noise in dP would make a huge step."""
 
     learns = True
+    k = float("nan")  # a learned J has no rigidity rate
 
     def __init__(self, start, least):
         self.least = _checks.nonnegative(least, "least")
-        if hasattr(start, "jacobian"):
+        if isinstance(start, JacobianModel):
             self.start = start
         else:
             self.start = _checks.finite_array(start, "start", (None, None))
@@ -142,9 +148,7 @@ class _Learned:
     @property
     def n_points(self):
         start = self.start
-        if isinstance(start, np.ndarray):
-            return start.shape[0] // 3
-        return len(start.D) if hasattr(start, "D") else start.n_points
+        return start.shape[0] // 3 if isinstance(start, np.ndarray) else start.n_points
 
     @property
     def grasped(self):
@@ -279,7 +283,7 @@ def from_spec(spec, paper):
 
     A model object is returned as it is, and a callable is called with `paper`.
     """
-    if hasattr(spec, "jacobian"):
+    if isinstance(spec, JacobianModel):
         return spec
     if callable(spec):
         return spec(paper)
@@ -313,7 +317,7 @@ def from_spec(spec, paper):
     return (AdaptiveJacobian if kind == "adaptive" else LeastSquaresJacobian)(rigidity, **options)
 
 
-class PredictionRecorder:
+class PredictionRecorder(JacobianModel):
     """Drives with `driver`'s Jacobian and, after each move, records how well each model of
     `models` predicted it before telling them of it: the relative error |J dq - dP| / |dP|,
     1 for a model that predicts no motion (`errors`, one list per model). Put the driver
@@ -331,11 +335,20 @@ class PredictionRecorder:
         self.models = list(models)
         self.errors = [[] for _ in self.models]
         # it learns if any model does: a run then refuses a user, whose moves it would misread
-        self.learns = any(getattr(m, "learns", True) for m in [driver, *self.models])
+        self.learns = any(m.learns for m in [driver, *self.models])
 
     @property
     def n_grippers(self):
         return self.driver.n_grippers
+
+    @property
+    def n_points(self):
+        return self.driver.n_points
+
+    @property
+    def k(self):
+        """The driver's rate."""
+        return self.driver.k
 
     @property
     def grasped(self):

@@ -1,18 +1,21 @@
 """Tasks: GetTargets, DesiredDisplacement and the alignment error rho (Section V).
 
-A task has `targets(points)` -> (T, 3), `desired(points, targets)` -> (P, 3) and
-`error(points, targets)` -> rho. `Coverage` is the task of the rope-winding and
-cloth-spreading experiments (Sections V.A and V.B); `Matching` gives every point a target of
-its own, the simplest task there is; `Symmetry` is the folding task of Section V.C.
+A task meets `dimrig.interfaces.Task`: `targets(points)` -> (T, 3), `desired(points,
+targets)` -> (P, 3), `error(points, targets)` -> rho and `coverage(points, targets)`, the
+fraction of targets covered (NaN for a task without it). `Coverage` is the task of the
+rope-winding and cloth-spreading experiments (Sections V.A and V.B); `Matching` gives every
+point a target of its own, the simplest task there is; `Symmetry` is the folding task of
+Section V.C.
 """
 
 import numpy as np
 from scipy.spatial import cKDTree
 
 from . import _checks
+from .interfaces import Task
 
 
-class Coverage:
+class Coverage(Task):
     """Cover a fixed set of target points with the object (Sections V.A and V.B).
 
     rho is the sum over targets of the distance to the nearest point of the object. The
@@ -67,7 +70,7 @@ class Coverage:
         return float(np.mean(self._nearest(points, targets)[2] <= self.covered))
 
 
-class Matching:
+class Matching(Task):
     """Move each point to its own target: desired = T - P, rho = sum_i |t_i - p_i|.
 
     >>> task = Matching([[1.0, 0.0, 0.0]])
@@ -109,7 +112,7 @@ def reflect(points, plane_point, plane_normal):
     return points - 2.0 * side[:, None] * np.asarray(plane_normal)
 
 
-class Symmetry:
+class Symmetry(Task):
     """Keep the robot's half of the object the mirror image of the user's (Section V.C).
 
     The plane of symmetry passes through `plane_point` with unit normal `plane_normal`,

@@ -22,6 +22,7 @@ from scipy.optimize import minimize_scalar
 
 from . import _checks, models
 from .controller import Controller
+from .interfaces import JacobianModel
 from .jacobian import closest_grasped, grasp_distances, jacobian_unchecked, rigidity_unchecked
 from .loop import Step as Step  # what a tuner is told after each command; importable from here
 from .loop import run
@@ -127,7 +128,7 @@ class _Bandit:
 
     def __init__(self, arms=ARMS):
         arms = list(arms)
-        self.models = len(arms) > 0 and all(hasattr(arm, "jacobian") for arm in arms)
+        self.models = len(arms) > 0 and all(isinstance(arm, JacobianModel) for arm in arms)
         if self.models:
             if len(arms) < 2:
                 raise ValueError(f"arms must be two or more models, got {len(arms)}")
@@ -147,7 +148,7 @@ class _Bandit:
     def k(self):
         """The k of the arm to play (NaN for a model without one)."""
         arm = self.arms[self.arm]
-        return float(getattr(arm, "k", np.nan)) if self.models else float(arm)
+        return float(arm.k) if self.models else float(arm)
 
     def apply(self, controller):
         """The controller takes the arm to play: its k, or the model itself."""

@@ -12,6 +12,7 @@ from itertools import groupby
 import numpy as np
 
 from . import _checks
+from .interfaces import User
 from .loop import History, run
 
 REGRASPING = ("grasp", "release")  # the plan steps that change the grasp
@@ -27,7 +28,7 @@ def regrasp(world, kind, argument):
             world.release(g)
 
 
-class ScriptedUser:
+class ScriptedUser(User):
     """A user who follows a fixed plan, one step after another: the default user.
 
     The plan is a list of steps:
@@ -94,7 +95,7 @@ class NotNow(ValueError):
     said on the status line, and the panel goes on."""
 
 
-class WidgetUser:
+class WidgetUser(User):
     """The user of `dimrig.run(..., user=...)`, driven by buttons instead of a script.
 
     `plan` is a folding plan (`experiments.folding_plan`): its runs of grasp and release steps

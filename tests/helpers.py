@@ -1,4 +1,5 @@
-"""Small worlds and random inputs for the tests (the library has no toy world of its own)."""
+"""Random inputs and process helpers for the tests (the simulator-free world is the library's:
+`dimrig.worlds.RigidWorld`)."""
 
 import os
 import shutil
@@ -48,44 +49,6 @@ def grid(n, size=0.5):
 def chain(n, length=1.0):
     """A rope of n points laid straight along +x."""
     return np.c_[np.linspace(0, length, n), np.zeros(n), np.zeros(n)]
-
-
-class RigidWorld:
-    """An object rigidly held by gripper 0: the one object whose Jacobian (k = 0,
-    lever="point") is known exactly. Obstacles are spheres (centre, radius); the gripper's
-    closest point is its origin."""
-
-    def __init__(self, local_points, pose, obstacles=(), dofs=(0, 1, 2, 3, 4, 5)):
-        self.local = np.asarray(local_points, float)
-        self.pose = np.asarray(pose, float)
-        self.rest_points = self.sense_points()
-        self.edges = None
-        self.grasped = [np.array([0])]
-        self.obstacles = [(np.asarray(c, float), float(r)) for c, r in obstacles]
-        self.dofs = tuple(dofs)
-
-    def sense_points(self):
-        return self.local @ self.pose[:3, :3].T + self.pose[:3, 3]
-
-    def gripper_poses(self):
-        return self.pose[None].copy()
-
-    def closest(self, g):
-        if not self.obstacles:
-            return None
-        t = self.pose[:3, 3]
-        pairs = []
-        for centre, radius in self.obstacles:
-            away = (t - centre) / np.linalg.norm(t - centre)
-            pairs.append((t.copy(), centre + radius * away))
-        return min(pairs, key=lambda pair: np.linalg.norm(pair[0] - pair[1]))
-
-    def move_grippers(self, qdot):
-        qdot = np.asarray(qdot, float)
-        others = np.setdiff1d(np.arange(6), self.dofs)
-        if np.any(qdot[:, others] != 0):
-            raise ValueError("qdot moves a twist component this world's gripper cannot")
-        self.pose = dimrig.apply_twist(self.pose, qdot[0])
 
 
 CALLS = []  # what `square` was called with, for the sweep tests

@@ -1,10 +1,11 @@
 import numpy as np
-from helpers import RigidWorld, chain, grid, random_pose
+from helpers import chain, grid, random_pose
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import dimrig
 from dimrig import reference
+from dimrig.worlds import RigidWorld
 
 seeds = st.integers(0, 2**32 - 1)
 
@@ -61,7 +62,7 @@ def test_a_rigid_object_is_moved_exactly_by_one_step():
     twist = rng.normal(size=6) * 1e-3
     start = world.sense_points()
     target_pose = dimrig.apply_twist(world.pose, twist)
-    target = world.local @ target_pose[:3, :3].T + target_pose[:3, 3]
+    target = world.held @ target_pose[:3, :3].T + target_pose[:3, 3]
     qdot = controller.step(start, world.gripper_poses(), target - start)
     np.testing.assert_allclose(qdot[0], twist, atol=1e-5)
 

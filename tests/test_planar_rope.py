@@ -61,7 +61,7 @@ def test_twists_outside_the_plane_are_refused():
     for component in (2, 3, 4):
         twist = np.zeros((1, 6))
         twist[0, component] = 0.01
-        with pytest.raises(ValueError, match="planar"):
+        with pytest.raises(ValueError, match=r"components \(0, 1, 5\) only"):
             world.move_grippers(twist)
     with pytest.raises(ValueError, match="qdot must have shape"):
         world.move_grippers(np.zeros((2, 6)))

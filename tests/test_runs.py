@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dimrig import runs
+from dimrig import executors, runs
 from dimrig.figures import main
 from tests.helpers import CALLS
 
@@ -123,7 +123,7 @@ def test_serial_process_pool_and_dask_give_identical_results():
     pytest.importorskip("distributed")
     results = {}
     for spec in ("serial", "process", "dask-local"):
-        with runs.make_executor(spec, jobs=2) as executor:
+        with executors.make_executor(spec, jobs=2) as executor:
             results[spec] = runs.compute(_rope_runs(), executor=executor, log=None)
     for spec in ("process", "dask-local"):
         for a, b in zip(results["serial"], results[spec], strict=True):

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
-from helpers import RigidWorld
 
 import dimrig
 from dimrig import reference
 from dimrig.tasks import Coverage, Matching
+from dimrig.worlds import RigidWorld
 
 
 def test_coverage_sums_the_pulls_of_each_points_uncovered_targets():

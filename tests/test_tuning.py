@@ -125,7 +125,7 @@ def test_tuner_names_and_bad_input():
 
 
 def test_run_feeds_the_tuner_and_records_k():
-    from tests.helpers import RigidWorld
+    from dimrig.worlds import RigidWorld
 
     rng = np.random.default_rng(0)
     world = RigidWorld(chain(10), random_pose(rng, 0.1))
@@ -152,7 +152,7 @@ def test_predicted_motion_is_the_jacobian_times_the_twists():
 
 
 def test_a_tuner_with_a_user_is_refused():
-    from tests.helpers import RigidWorld
+    from dimrig.worlds import RigidWorld
 
     world = RigidWorld(chain(4), np.eye(4))
     controller = dimrig.Controller.for_world(world, k=3.0, lam=0.01, beta=1.0, alpha=0.01)

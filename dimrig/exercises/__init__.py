@@ -9,9 +9,11 @@ the library's answer, and returns a Feedback that reads as advice, not as a trac
                 rotation block (Eq. 6), a held point's velocity (Eq. 5)
 - stretching    chapter 3: the stretching correction (Algorithm 1) and the pairs it pulls
 - obstacles     chapters 4-5: the null-space projector (Eq. 11), the way out of the nearest
-                obstacle (Algorithm 2), the desired displacement, the step clamp (Algorithm 3)
+                obstacle (Algorithm 2), the desired displacement
+- clamp         chapters 5 and 7: the step clamp of Algorithm 3, as printed and in the
+                paper's units
 - rope          chapter 6: the cylinder's targets and the coverage task's rho (Section V.A)
-- cloth         chapters 7-9: the table's targets, the clamp in the paper's units, the
+- cloth         chapters 7-9: the table's targets, the
                 reflection and a mirrored twist, the strain and every pair's (Section V.B-D)
 - beyond        chapters 10-12: UCB1-Normal's index and choice, a finite-difference column
                 (forward and central), the chained Jacobian, the damped least-squares step
@@ -29,18 +31,17 @@ from .beyond import (
     check_ucb1_choice,
     check_ucb1_normal_index,
 )
+from .clamp import check_clamp_step, check_weighted_clamp
 from .cloth import (
     check_mirror_twist,
     check_reflection,
     check_strain,
     check_strain_matrix,
     check_table_targets,
-    check_weighted_clamp,
 )
 from .feedback import Feedback
 from .models import check_broyden_update, check_prediction_error
 from .obstacles import (
-    check_clamp_step,
     check_coverage_desired,
     check_escape_direction,
     check_null_space_projector,

@@ -1,36 +1,34 @@
 """`python -m dimrig figures`: regenerate the paper's figures into figures/.
 
 Each figure of the paper is listed here with its caption, the runs it needs and how it is
-drawn from them; each group's runs and drawing are in its module (planar: Fig. 1, rope:
-Figs. 2-4, cloth: Figs. 5 and 7, users: Figs. 6 and 8, beyond: ext1 and ext2, jacobians:
-ext3), the command line in `cli`. Runs are `dimrig.runs.Run`s: cached by a hash of
-everything that determines them, computed on a process pool (or Dask) with a progress bar,
-so that an interrupted `make figures` resumes where it stopped and a second one only redraws.
-Curves are over several seeds (`runs.SEEDS`): the sensor noise differs by seed, and so does
-where the object is first laid (`runs.JITTER`, a few millimetres), so that noise-free runs
-vary too. Every number the index states is computed from the runs it describes (medians over
-seeds, with their range), so that no sentence outlives its data.
+drawn from them; each group's runs and drawing are in its module (planar: Fig. 1; rope:
+Figs. 2-4; cloth: Figs. 5 and 7, with cloth_clamp, the clamp's units, and cloth_stops, why the
+45 x 45 cloth stops short; users: Figs. 6 and 8; beyond: ext1 and ext2; jacobians: ext3),
+the command line in `cli`. Runs are `dimrig.runs.Run`s: cached by a hash of everything that
+determines them, computed on a process pool (or Dask) with a progress bar, so that an
+interrupted `make figures` resumes where it stopped and a second one only redraws. Curves
+are over several seeds (`figure_runs.SEEDS`): the sensor noise differs by seed, and so does
+where the object is first laid (`figure_runs.JITTER`, a few millimetres), so that noise-free
+runs vary too. Every number the index states is computed from the runs it describes (medians
+over seeds, with their range), so that no sentence outlives its data. A chapter shows a
+figure through `in_chapters.figure_for_chapter`.
 """
 
 from dataclasses import dataclass
 
 from .beyond import draw_ext1, draw_ext2, fd_runs, tuning_runs
 from .cloth import (
-    clamp_paper_runs,
-    clamp_runs,
-    draw_clamp,
-    draw_clamp_paper,
     draw_fig5,
     draw_fig5_paper,
     draw_fig7,
     draw_fig7_paper,
-    draw_lambda_paper,
     fig5_paper_runs,
     fig5_runs,
     fig7_paper_runs,
     fig7_runs,
-    lambda_paper_runs,
 )
+from .cloth_clamp import clamp_paper_runs, clamp_runs, draw_clamp, draw_clamp_paper
+from .cloth_stops import draw_lambda_paper, lambda_paper_runs
 from .figure_runs import FD_SEEDS, JITTER, SEEDS
 from .jacobians import draw_ext3, model_runs
 from .planar import draw_fig1, fig1_runs

@@ -6,7 +6,8 @@ import sys
 from importlib import resources
 from pathlib import Path
 
-from ..runs import Cache, ExecutorError, RunsFailed, cached, compute, make_executor
+from ..executors import ExecutorError, make_executor
+from ..runs import Cache, RunsFailed, cached, compute
 from . import FIGURES
 from .output import torn
 

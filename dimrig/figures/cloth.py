@@ -7,11 +7,9 @@ from functools import partial
 import numpy as np
 
 from ..experiments.cloth import COVERED, PAPER_SCALE, table_clearance
-from ..experiments.cloth import LAM as LAM_DEFAULT
 from ..loop import Converged
-from ..scenes import BULLET_UNIT, TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
+from ..scenes import TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
 from .figure_runs import (
-    CLAMP_PAPER_SEEDS,
     PAPER_CAP,
     PAPER_SEEDS,
     SEEDS,
@@ -213,12 +211,10 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
         curves,
         lambda sigma: f"sigma = {1000 * sigma:.0f} mm",
         extra=(coverage, "table covered (%)"),
-        # each run's largest strain, length and closest approach of a gripper to the table,
-        # noise level by noise level, seed by seed
+        # each run's largest strain and length, noise level by noise level, seed by seed
         saved=dict(
             stretch=held([h.stretch for h in results]),
             lengths=np.array([len(h) for h in results]),
-            clearance=np.array([table_clearance(h).min() for h in results]),
         ),
     )
     finals = ", ".join(
@@ -257,187 +253,3 @@ draw_fig5_paper = partial(
     draw_fig5, stem=PAPER_STEM, covered=PAPER_SCALE["covered"], seeds=PAPER_SEEDS, every=8
 )
 draw_fig7_paper = partial(draw_fig7, stem=PAPER_STEM, sigmas=_paper_sigmas, seeds=PAPER_SEEDS)
-
-
-# -- the step clamp in the paper's units (chapter 7) ------------------------------------------
-
-RADIAN_LENGTHS = (BULLET_UNIT, 1.0)  # the clamp's radian: the paper's 5 cm (default), 1 m
-
-
-def _clamped(make, quick, seeds):
-    """Runs of `make` with each clamp; the default's runs are those of Figs. 5 and 7."""
-    return [
-        make(quick, seed=seed, **({} if length == BULLET_UNIT else {"radian_length": length}))
-        for length in RADIAN_LENGTHS
-        for seed in seeds[quick]
-    ]
-
-
-def clamp_runs(quick):
-    return _clamped(spreading_run, quick, SEEDS)
-
-
-def clamp_paper_runs(quick):
-    return _clamped(paper_scale_run, quick, CLAMP_PAPER_SEEDS)
-
-
-def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
-    """Coverage against iteration with the step clamp counting a radian as 5 cm (the paper's
-    Bullet unit) and as 1 m, and how far the grippers translate and turn a step."""
-    seeds = seeds[quick]
-    coverage = {
-        length: 100 * curves
-        for length, curves in by_value(RADIAN_LENGTHS, results, seeds, "coverage").items()
-    }
-    png, data = bands(
-        out,
-        f"fig5-clamp{stem}",
-        coverage,
-        lambda length: f"a radian counted as {100 * length:g} cm",
-        ylabel="table covered (%)",
-    )
-    runs = {
-        length: results[i * len(seeds) : (i + 1) * len(seeds)]
-        for i, length in enumerate(RADIAN_LENGTHS)
-    }
-    said = []
-    for length, histories in runs.items():
-        # per gripper and step, over the whole run: mm translated, mrad turned
-        moved = [1000 * np.linalg.norm(h.commands[:, :, :3], axis=2).mean() for h in histories]
-        turned = [1000 * np.linalg.norm(h.commands[:, :, 3:], axis=2).mean() for h in histories]
-        median = np.median(coverage[length], axis=0)
-        reach = np.flatnonzero(median >= 100 * COVERS)
-        said.append(
-            f"a radian counted as {100 * length:g} cm: the median coverage "
-            + (
-                f"reaches {100 * COVERS:.0f} % at iteration {reach[0]}"
-                if len(reach)
-                else f"never reaches {100 * COVERS:.0f} %"
-            )
-            + ", coverage at the end "
-            f"{median_range(coverage[length][:, -1], 0)} %, each gripper translating "
-            f"{median_range(moved, 2)} mm and turning {median_range(turned, 2)} mrad a step"
-        )
-    n = round(np.sqrt(results[0].points.shape[1]))
-    shows = (
-        f"cloth {n} x {n}, median (range) over {len(seeds)} seeds; " + "; ".join(said)
-    ) + f"; {convergence(results)}"
-    gained = np.median(coverage[BULLET_UNIT][:, -1]) - np.median(coverage[1.0][:, -1])
-    differs = (
-        f"the paper's clamp took one norm over Bullet units (5 cm) and radians; ours, in metres, "
-        f"counts a radian as 5 cm too by default (`radian_length`); counting it as 1 m instead "
-        f"changes the median final coverage by {-gained:+.0f} points at {n} x {n}"
-    )
-    return [png, data], shows, differs
-
-
-draw_clamp_paper = partial(draw_clamp, stem=PAPER_STEM, seeds=CLAMP_PAPER_SEEDS)
-
-
-# -- why the paper-scale cloth stops short (chapter 7) ----------------------------------------
-
-LOOSE_LAMBDA = 0.05  # metres: ten times the paper's lambda, so that Algorithm 1 corrects ~nothing
-
-
-def command_parts(points, gripper_poses, lam=LAM_DEFAULT, covered=PAPER_SCALE["covered"]):
-    """(from the task, from Algorithm 1): the spreading controller's twists (G, 6) at one
-    state of a run, from the task's desired displacement alone and from the stretching
-    correction alone, before avoidance and the clamp (Eq. 10 is linear in the two). Their
-    sum is what Eq. 10 asks for; opposite and equal, they leave the grippers still."""
-    from .. import Controller, geodesic_distances
-    from ..experiments.cloth import CLOTH_SIZE, corner_patch
-    from ..scenes import flat_grid
-    from ..solve import apply_pseudo_inverse
-    from ..tasks import Coverage
-
-    n = round(np.sqrt(len(points)))
-    grasped = [corner_patch(n, corner) for corner in (n * (n - 1), n * n - 1)]
-    controller = Controller(
-        geodesic_distances(flat_grid(n, CLOTH_SIZE)),
-        grasped,
-        k=14.0,
-        lam=lam,
-        beta=0.0,
-        alpha=1.0,
-        rotation_scale=50.0,
-    )
-    task = Coverage(table_targets(), covered=covered)
-    desired = task.desired(points, task.targets(points))
-    correction = controller.stretch_limits.correction(points)
-    J = controller.jacobian(points, gripper_poses)
-    return tuple(
-        apply_pseudo_inverse(J, np.asarray(wanted, dtype=float).ravel()).reshape(-1, 6)
-        for wanted in (desired, correction)
-    )
-
-
-def stall(history, lam=LAM_DEFAULT, covered=PAPER_SCALE["covered"], last=100):
-    """How a run's grippers end: per gripper, the net distance moved over the `last`
-    iterations and the length of the path (metres), and, at the last state, the cosine
-    between the twists the task (targets covered within `covered`) and Algorithm 1 ask for
-    (-1: they cancel)."""
-    positions = history.gripper_poses[-last:, :, :3, 3]
-    net = np.linalg.norm(positions[-1] - positions[0], axis=1)
-    path = np.linalg.norm(np.diff(positions, axis=0), axis=2).sum(axis=0)
-    from_task, from_correction = command_parts(
-        history.points[-1], history.gripper_poses[-1], lam, covered
-    )
-    a, b = from_task.ravel(), from_correction.ravel()
-    cosine = float(a @ b / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-300))
-    return net, path, cosine
-
-
-def lambda_paper_runs(quick):
-    """The first seed at the paper's scale with the paper's lambda and with `LOOSE_LAMBDA`."""
-    seed = PAPER_SEEDS[quick][0]
-    return [paper_scale_run(quick, seed=seed), paper_scale_run(quick, seed=seed, lam=LOOSE_LAMBDA)]
-
-
-def draw_lambda_paper(out, quick, results):
-    """Coverage against iteration with lambda 5 mm (the paper's) and `LOOSE_LAMBDA`, and how
-    each run's grippers end (`stall`)."""
-    import matplotlib.pyplot as plt
-
-    lams = (LAM_DEFAULT, LOOSE_LAMBDA)
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    said = []
-    for lam, history in zip(lams, results, strict=True):
-        ax.plot(100 * history.coverage, label=f"lambda = {1000 * lam:g} mm")
-        net, path, cosine = stall(history, lam)
-        said.append(
-            f"lambda {1000 * lam:g} mm: stopped after {len(history)} iterations covering "
-            f"{100 * history.coverage[-1]:.0f} %, the grippers at y = "
-            + " and ".join(f"{y:.2f}" for y in history.gripper_poses[-1, :, 1, 3])
-            + " m, over the last 100 iterations moving "
-            + " and ".join(f"{1000 * p:.0f}" for p in path)
-            + " mm to get "
-            + " and ".join(f"{1000 * d:.1f}" for d in net)
-            + " mm away, at heights "
-            + " and ".join(f"{z:.2f}" for z in history.gripper_poses[-1, :, 2, 3])
-            + f" m (the table top at {TABLE_TOP} m); at the end the task's and Algorithm 1's "
-            f"twists at cosine {cosine:.2f}; torn in {len(history.torn)} iterations"
-        )
-    ax.set(xlabel="iteration", ylabel="table covered (%)")
-    ax.set_title(
-        f"45 x 45, seed {PAPER_SEEDS[quick][0]}: Algorithm 1 as in the paper, and loosened"
-    )
-    ax.legend()
-    fig.tight_layout()
-    png = save(fig, out / "fig5-lambda-paper-scale.png")
-    data = out / "fig5-lambda-paper-scale.npz"
-    np.savez_compressed(
-        data,
-        lams=np.array(lams),
-        coverage=held([h.coverage for h in results]),
-        lengths=np.array([len(h) for h in results]),
-        final_grippers=np.stack([h.gripper_poses[-1, :, :3, 3] for h in results]),
-        torn=np.array([len(h.torn) for h in results]),
-    )
-    shows = "; ".join(said)
-    gained = 100 * (results[1].coverage[-1] - results[0].coverage[-1])
-    differs = (
-        f"not in the paper: with Algorithm 1 all but off (lambda {1000 * LOOSE_LAMBDA:g} mm) the "
-        f"45 x 45 cloth ends covering {abs(gained):.0f} points {'more' if gained > 0 else 'less'} "
-        f"of the table than with the paper's lambda (one seed)"
-    )
-    return [png, data], shows, differs

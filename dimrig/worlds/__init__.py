@@ -1,8 +1,10 @@
 """The worlds that stand in for the real robot and object (the "simulator as a black box").
 
-Each world has the interface of the design: rest_points, edges, grasped, dofs,
-sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indices) and
-release(g). Only this package and the visualisation import a simulator or a viewer.
+Each world meets `dimrig.interfaces.World`: rest_points, edges, grasped, dofs,
+sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indices),
+release(g) and close(), in a `with` block too. `RigidWorld` needs no simulator: it is the
+template a new world copies. Only this package and the visualisation import a simulator or a
+viewer.
 """
 
 import ctypes
@@ -30,8 +32,10 @@ def _import_pybullet_quietly():
 
 _import_pybullet_quietly()
 
+from ..interfaces import SimulationError  # noqa: E402
 from .cloth import BulletCloth  # noqa: E402
-from .planar import PlanarRope, SimulationError  # noqa: E402
+from .planar import PlanarRope  # noqa: E402
+from .rigid import RigidWorld  # noqa: E402
 from .rope import BulletRope  # noqa: E402
 
-__all__ = ["BulletCloth", "BulletRope", "PlanarRope", "SimulationError"]
+__all__ = ["BulletCloth", "BulletRope", "PlanarRope", "RigidWorld", "SimulationError"]

@@ -12,6 +12,7 @@ import pybullet as p
 import pybullet_data
 
 from .. import _checks
+from ..interfaces import JOINTS
 from .bullet import bullet_quaternion, pose_matrix
 from .rope import BulletRope
 
@@ -33,7 +34,7 @@ class ArmRope(BulletRope):
     ((7,), (1, 4, 4))
     """
 
-    dofs = ("joints",)  # the commands are joint velocities, not gripper twists
+    dofs = JOINTS  # the commands are joint velocities, not gripper twists
 
     def __init__(self, base=(-0.2, -0.45), max_joint_step=0.05, **options):
         self.max_joint_step = _checks.positive(max_joint_step, "max_joint_step")

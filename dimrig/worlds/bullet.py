@@ -13,8 +13,8 @@ import pybullet as p
 from scipy.spatial.transform import Rotation
 
 from .. import _checks
+from ..interfaces import SimulationError, World, checked_command, checked_grasp, checked_gripper
 from ..kinematics import apply_twist
-from .planar import SimulationError
 
 ALL_DOFS = (0, 1, 2, 3, 4, 5)
 # An intact object's points spread over at most sqrt(3) times its natural size (the diagonal
@@ -41,7 +41,7 @@ def pose_matrix(position, quaternion):
     return pose
 
 
-class BulletWorld:
+class BulletWorld(World):
     """What every pybullet world shares: the client, the table, obstacles and grippers."""
 
     dofs = ALL_DOFS
@@ -93,12 +93,6 @@ class BulletWorld:
             p.disconnect(self.client)
         self.client = None
 
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
     def __del__(self):
         try:
             self.close()
@@ -135,9 +129,8 @@ class BulletWorld:
         """Gripper g (a new one when g == G) is placed at the centre of the points `indices`
         and takes hold of them where they are: a pinch grasp, made by the subclass's
         `_attach`. As in the paper, grasping is not planned: the gripper is put there."""
-        indices = _checks.grasp_sets([indices], len(self.rest_points), "indices")[0]
-        if not 0 <= g <= len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
+        indices = checked_grasp(indices, len(self.rest_points))
+        g = checked_gripper(g, len(self._grippers), new=True)
         centre = self.sense_points()[indices].mean(axis=0)
         if g == len(self._grippers):
             self._add_gripper(centre)
@@ -154,8 +147,7 @@ class BulletWorld:
 
     def release(self, g):
         """Gripper g lets go of what it holds."""
-        if not 0 <= g < len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
+        g = checked_gripper(g, len(self._grippers))
         for constraint in self._holds.pop(g, []):
             self._call(p.removeConstraint, constraint)
         self.grasped[g] = np.zeros(0, dtype=np.intp)
@@ -174,6 +166,7 @@ class BulletWorld:
 
         A gripper that has gone into an obstacle gets a pair 1e-9 m apart along the
         direction out of it: in contact, where Algorithm 2 pushes it out at full strength."""
+        g = checked_gripper(g, len(self._grippers))
         best = None
         for obstacle in self.obstacles:
             for contact in self._call(p.getClosestPoints, self._grippers[g], obstacle, 100.0):
@@ -191,10 +184,7 @@ class BulletWorld:
     def move_grippers(self, qdot):
         """Apply (G, 6) twists, moving the grippers in `steps_per_command` sub-steps, then let
         the object settle for `settle_steps` (quasi-static)."""
-        qdot = _checks.finite_array(qdot, "qdot", (len(self._grippers), 6))
-        others = np.setdiff1d(np.arange(6), self.dofs)
-        if np.any(qdot[:, others] != 0):
-            raise ValueError(f"qdot: this world's grippers move in components {self.dofs} only")
+        qdot = checked_command(qdot, len(self._grippers), self.dofs)
         start = self.gripper_poses()
         for step in range(1, self.steps_per_command + 1):
             for body, pose, twist in zip(self._grippers, start, qdot, strict=True):

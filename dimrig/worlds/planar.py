@@ -18,17 +18,14 @@ import numpy as np
 import pymunk
 
 from .. import _checks
+from ..interfaces import SimulationError, World, checked_command, checked_grasp, checked_gripper
 from ..kinematics import rotation_from_vector
 
 PLANAR_DOFS = (0, 1, 5)
 GRAVITY = 9.81
 
 
-class SimulationError(RuntimeError):
-    """The simulation blew up: a position became NaN or left the table."""
-
-
-class PlanarRope:
+class PlanarRope(World):
     """A rope of `n` nodes, `length` metres, laid straight along +x from the origin.
 
     `grasp` holds the node indices held, one gripper each (default: node 0). `obstacles`
@@ -87,6 +84,7 @@ class PlanarRope:
         self.rest_points = np.c_[x, np.zeros(self.n), np.zeros(self.n)]
         self.edges = np.c_[np.arange(self.n - 1), np.arange(1, self.n)]
 
+        self.closed = False
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
         self.space.iterations = 30
@@ -138,13 +136,24 @@ class PlanarRope:
 
     # -- the world interface ----------------------------------------------------------------
 
+    def close(self):
+        """Let go of the simulation; the world cannot be used after this."""
+        self.closed = True
+        self.space = None
+
+    def _open(self):
+        if self.closed:
+            raise RuntimeError("this world is closed: make a new one")
+
     def sense_points(self):
         """(n, 3) node positions, at z = 0."""
+        self._open()
         xy = np.array([tuple(body.position) for body in self.links])
         return np.c_[xy, np.zeros(self.n)]
 
     def gripper_poses(self):
         """(G, 4, 4): each gripper's position at z = 0, turned by its angle about z."""
+        self._open()
         poses = np.tile(np.eye(4), (len(self._grippers), 1, 1))
         for pose, gripper in zip(poses, self._grippers, strict=True):
             pose[:3, :3] = rotation_from_vector([0.0, 0.0, gripper["body"].angle])
@@ -157,6 +166,8 @@ class PlanarRope:
         A gripper that overlaps an obstacle gets a pair 1e-9 m apart along the direction out
         of it (as in the pybullet worlds): in contact, where Algorithm 2 pushes it out at full
         strength. Its own nearest point would lie inside, and push it further in."""
+        self._open()
+        g = checked_gripper(g, len(self._grippers))
         if not self.obstacles:
             return None
         centre = self._grippers[g]["body"].position
@@ -173,12 +184,8 @@ class PlanarRope:
 
     def move_grippers(self, qdot):
         """Apply (G, 6) planar twists (vx, vy, 0, 0, 0, wz), then let the rope settle."""
-        qdot = _checks.finite_array(qdot, "qdot", (len(self._grippers), 6))
-        if np.any(qdot[:, [2, 3, 4]] != 0):
-            raise ValueError(
-                "qdot: a planar gripper moves in (vx, vy, wz) only; components 2, 3 and 4 "
-                "must be zero (build the Controller with dofs=world.dofs)"
-            )
+        self._open()
+        qdot = checked_command(qdot, len(self._grippers), self.dofs)
         duration = self.move_steps * self.dt
         for gripper, twist in zip(self._grippers, qdot, strict=True):
             gripper["body"].velocity = (twist[0] / duration, twist[1] / duration)
@@ -200,13 +207,9 @@ class PlanarRope:
 
     def grasp(self, g, indices):
         """Gripper g (a new one when g == G) takes hold of the node(s) `indices`."""
-        indices = np.atleast_1d(np.asarray(indices))
-        if indices.size == 0 or not np.issubdtype(indices.dtype, np.integer):
-            raise ValueError(f"indices must be node indices, got {indices!r}")
-        if indices.min() < 0 or indices.max() >= self.n:
-            raise ValueError(f"indices must be in [0, {self.n}), got {indices.tolist()}")
-        if not 0 <= g <= len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}], got {g}")
+        self._open()
+        indices = checked_grasp(indices, self.n)
+        g = checked_gripper(g, len(self._grippers), new=True)
         if g == len(self._grippers):
             body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             self.space.add(body)
@@ -228,8 +231,8 @@ class PlanarRope:
 
     def release(self, g):
         """Gripper g lets go: its pins are removed and it holds nothing."""
-        if not 0 <= g < len(self._grippers):
-            raise ValueError(f"g must be a gripper index in [0, {len(self._grippers)}), got {g}")
+        self._open()
+        g = checked_gripper(g, len(self._grippers))
         self.space.remove(*self._grippers[g]["pins"])
         self._grippers[g]["pins"] = []
         self.grasped[g] = np.zeros(0, dtype=np.intp)
