@@ -110,12 +110,13 @@ class Answers:
             self._functions[name] = RemoteFunction(self, name)
         return self._functions[name]
 
-    def call(self, name, args, timeout):
-        """The outcome of the student's `name(*args)`, as `feedback.run_answer` gives it."""
+    def call(self, name, args, timeout, forbids=()):
+        """The outcome of the student's `name(*args)`, as `feedback.run_answer` gives it, the
+        functions of `forbids` ("module:name") out of order while it runs."""
         if self.process.poll() is not None:
             self._stop()
             self._start()
-        self._send(pickle.dumps((name, args)))
+        self._send(pickle.dumps((name, args, tuple(forbids))))
         reply = self._receive(timeout)
         if reply is None:
             alive = self.process.poll() is None
@@ -192,8 +193,8 @@ class RemoteFunction(AnswerElsewhere):
     def __init__(self, answers, name):
         self.answers, self.__name__ = answers, name
 
-    def outcome(self, args, timeout):
-        return self.answers.call(self.__name__, args, timeout)
+    def outcome(self, args, timeout, forbids):
+        return self.answers.call(self.__name__, args, timeout, forbids)
 
 
 def _json(data):
@@ -294,8 +295,8 @@ def serve():
     defined = sorted(name for name, value in namespace.items() if callable(value))
     _write(replies, json.dumps({"defined": defined, "notes": notes}).encode())
     while (request := _read(requests)) is not None:
-        name, args = pickle.loads(request)  # from the grader: trusted
-        outcome = feedback._run(namespace[name], args)
+        name, args, forbids = pickle.loads(request)  # from the grader: trusted
+        outcome = feedback.run_guarded(namespace[name], args, forbids)
         try:
             reply = _reply(outcome)
         except Exception as error:  # a result numpy cannot write

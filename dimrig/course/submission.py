@@ -1,7 +1,7 @@
 """What of a submitted chapter notebook is graded, decided from the notebook alone.
 
-Which exercises a submission has comes from `REGISTRY` (data here, never from the
-submission): its chapter is the leading number of the file's name (`01-alice.ipynb`,
+Which exercises a submission has comes from `REGISTRY` (the exercises' declarations, never
+from the submission): its chapter is the leading number of the file's name (`01-alice.ipynb`,
 `3_bob.ipynb`); a name without one gets the chapter whose registered functions it defines
 (some of them, and only one chapter may match). From the code cells only these are kept,
 parsed with `ast` (lines starting with `%` or `!` are dropped first; a cell that still does
@@ -15,60 +15,13 @@ import ast
 import re
 from pathlib import Path
 
-# chapter -> [(exercise id, the function the reader defines, its checker, its points)]
+from ..exercises.registry import by_chapter
+
+# chapter -> [(exercise id, the function the reader defines, its checker, its points)], from
+# the exercises' own declarations (`dimrig.exercises.registry`)
 REGISTRY = {
-    1: [
-        ("01.1", "rigidity", "check_rigidity", 1.0),
-        ("01.5", "geodesic_by_hand", "check_geodesic_distances", 1.0),
-    ],
-    2: [
-        ("02.1", "rotation_block", "check_rotation_block", 1.0),
-        ("02.5", "point_velocity", "check_point_velocity", 1.0),
-    ],
-    3: [
-        ("03.1", "stretching_correction", "check_stretching_correction", 3.0),
-        ("03.5", "stretched_pairs", "check_stretched_pairs", 1.0),
-    ],
-    4: [
-        ("04.1", "null_space_projector", "check_null_space_projector", 1.0),
-        ("04.5", "escape_direction", "check_escape_direction", 1.0),
-    ],
-    5: [
-        ("05.1", "coverage_desired", "check_coverage_desired", 2.0),
-        ("05.5", "clamp_by_hand", "check_clamp_step", 1.0),
-    ],
-    6: [
-        ("06.1", "cylinder_targets_by_hand", "check_cylinder_targets", 2.0),
-        ("06.5", "winding_rho", "check_winding_rho", 1.0),
-    ],
-    7: [
-        ("07.1", "table_targets_by_hand", "check_table_targets", 2.0),
-        ("07.6", "weighted_clamp", "check_weighted_clamp", 1.0),
-    ],
-    8: [
-        ("08.1", "reflection", "check_reflection", 2.0),
-        ("08.6", "mirror_twist", "check_mirror_twist", 1.0),
-    ],
-    9: [
-        ("09.1", "strain_by_hand", "check_strain", 3.0),
-        ("09.5", "strain_matrix", "check_strain_matrix", 1.0),
-    ],
-    10: [
-        ("10.1", "ucb1_index", "check_ucb1_normal_index", 2.0),
-        ("10.5", "ucb1_choice", "check_ucb1_choice", 1.0),
-    ],
-    11: [
-        ("11.1", "finite_difference_column", "check_finite_difference_column", 1.0),
-        ("11.5", "central_difference_column", "check_central_difference_column", 1.0),
-    ],
-    12: [
-        ("12.1", "chained_jacobian", "check_chained_jacobian", 1.0),
-        ("12.5", "damped_least_squares", "check_damped_least_squares", 1.0),
-    ],
-    13: [
-        ("13.1", "broyden_update", "check_broyden_update", 2.0),
-        ("13.5", "prediction_error", "check_prediction_error", 1.0),
-    ],
+    chapter: [(e.id, e.function, e.checker.__name__, e.points) for e in exercises]
+    for chapter, exercises in by_chapter().items()
 }
 
 SOLUTIONS = "dimrig.exercises.solutions"

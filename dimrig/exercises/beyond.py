@@ -6,6 +6,7 @@ import numpy as np
 
 from ..tuning import ucb1_normal_index
 from .feedback import Feedback, combine, diagnose, grade
+from .registry import checked
 
 # each exercise's weight, by how much it asks
 UCB1_POINTS = 2
@@ -40,6 +41,12 @@ def _arms():
     return cases
 
 
+@checked(
+    "10.1",
+    "ucb1_index",
+    UCB1_POINTS,
+    forbids=("dimrig.tuning:ucb1_normal_index",),
+)
 def check_ucb1_normal_index(function):
     """Chapter 10: `function(sums, squares, plays, n)` -> UCB1-Normal's index of each arm
     (`dimrig.tuning.ucb1_normal_index`), on several bandits, with few and many rounds."""
@@ -106,6 +113,7 @@ def _states():
     return cases
 
 
+@checked("11.1", "finite_difference_column", COLUMN_POINTS)
 def check_finite_difference_column(function):
     """Chapter 11: `function(after_nudge, after_still, h)` -> column j of the (3P, 6G)
     finite-difference Jacobian: the points after a command of h along degree of freedom j,
@@ -162,6 +170,7 @@ def _jacobians():
     return cases
 
 
+@checked("12.1", "chained_jacobian", CHAIN_POINTS)
 def check_chained_jacobian(function):
     """Chapter 12: `function(J_object, J_arm)` -> the (3P, n) map from joint velocities to the
     points' motion: the object's (3P, 6) Jacobian times the arm's (6, n); on several objects
@@ -230,6 +239,7 @@ def _central_states():
     return cases
 
 
+@checked("11.5", "central_difference_column", CENTRAL_POINTS)
 def check_central_difference_column(function):
     """Chapter 11: `function(after_plus, after_minus, h)` -> column j of the finite-difference
     Jacobian by the central difference: (p(h e_j) - p(-h e_j)) / 2h, laid out point by point."""
@@ -288,6 +298,7 @@ def _damped_cases():
     ]
 
 
+@checked("12.5", "damped_least_squares", DAMPED_POINTS)
 def check_damped_least_squares(function):
     """Chapter 12: `function(J, dx, damping)` -> the joint step J^T (J J^T + damping^2 I)^-1
     dx, the damped least-squares solution of J dq = dx (the same as (J^T J + damping^2 I)^-1
@@ -347,6 +358,15 @@ def _choice_cases():
     return cases
 
 
+@checked(
+    "10.5",
+    "ucb1_choice",
+    CHOICE_POINTS,
+    forbids=(
+        "dimrig.tuning:ucb1_normal_index",
+        "dimrig.tuning:UCB1Normal._choose",
+    ),
+)
 def check_ucb1_choice(function):
     """Chapter 10: `function(sums, squares, plays)` -> the arm UCB1-Normal plays this round
     (n = plays.sum() + 1): an arm played fewer than max(2, ceil(8 ln n)) times first (the

@@ -7,6 +7,7 @@ import numpy as np
 
 from ..solve import clamp_step_unchecked
 from .feedback import Feedback, combine, diagnose, grade
+from .registry import checked
 
 CLAMP_POINTS = 1.0  # Algorithm 3, lines 16-18: one norm over the whole command, one scaling
 
@@ -62,6 +63,15 @@ def _clamp_case(exercise, function, qdot, alpha):
     )
 
 
+@checked(
+    "05.5",
+    "clamp_by_hand",
+    CLAMP_POINTS,
+    forbids=(
+        "dimrig.solve:clamp_step",
+        "dimrig.solve:clamp_step_unchecked",
+    ),
+)
 def check_clamp_step(function):
     """Chapter 5: `function(qdot, alpha)` -> the command capped as Algorithm 3 does (lines
     16-18): if |qdot| > alpha then alpha qdot / |qdot|, else qdot, over the whole command."""
@@ -128,6 +138,15 @@ def _weighted_clamp_case(exercise, function, qdot, alpha, radian_length):
     return Feedback(exercise, False, ["that is not qdot scaled to a weighted length of alpha"])
 
 
+@checked(
+    "07.6",
+    "weighted_clamp",
+    WEIGHTED_CLAMP_POINTS,
+    forbids=(
+        "dimrig.solve:clamp_step",
+        "dimrig.solve:clamp_step_unchecked",
+    ),
+)
 def check_weighted_clamp(function):
     """Chapter 7: `function(qdot, alpha, radian_length)` -> the (G, 6) command capped as the
     library's clamp does: the norm over translations and radian_length times rotations,

@@ -8,6 +8,7 @@ from .. import geodesic_distances, strain
 from ..scenes import table_targets
 from ..tasks import reflect
 from .feedback import Feedback, call, combine, diagnose, grade, same_points
+from .registry import checked
 
 # each exercise's weight, by how much it asks
 TABLE_POINTS = 2
@@ -23,6 +24,12 @@ TABLE_CASES = [
 ]
 
 
+@checked(
+    "07.1",
+    "table_targets_by_hand",
+    TABLE_POINTS,
+    forbids=("dimrig.scenes:table_targets",),
+)
 def check_table_targets(function):
     """Chapter 7: `function(half, top, step)` -> the targets of Section V.B.
 
@@ -100,6 +107,12 @@ def _planes():
     return cases
 
 
+@checked(
+    "08.1",
+    "reflection",
+    REFLECTION_POINTS,
+    forbids=("dimrig.tasks:reflect",),
+)
 def check_reflection(function):
     """Chapter 8: `function(points, plane_point, normal)` -> the points mirrored across the
     plane through `plane_point` with unit `normal` (the GetTargets of Section V.C), on
@@ -197,6 +210,15 @@ def _clouds():
     return cases
 
 
+@checked(
+    "09.1",
+    "strain_by_hand",
+    STRAIN_POINTS,
+    forbids=(
+        "dimrig.stretching:strain",
+        "dimrig.stretching:StretchLimits.strain",
+    ),
+)
 def check_strain(function):
     """Chapter 9: `function(points, D)` -> the largest (E_ij - D_ij) / D_ij over pairs i < j,
     the strain of Section V.D (`dimrig.strain`), on a rope, 3D clouds and a slack cloud."""
@@ -314,6 +336,12 @@ def _mirror_twist_case(exercise, function, twist, normal):
     return Feedback(exercise, False, ["that is not (v - 2(v.n)n, 2(w.n)n - w)"])
 
 
+@checked(
+    "08.6",
+    "mirror_twist",
+    MIRROR_TWIST_POINTS,
+    forbids=("dimrig.tasks:reflect",),
+)
 def check_mirror_twist(function):
     """Chapter 8: `function(twist, normal)` -> (6,), a world-frame twist (v, w) mirrored
     across the plane through the origin with unit normal n: v - 2(v.n)n, and 2(w.n)n - w
@@ -354,6 +382,15 @@ def _strain_matrix_case(exercise, function, points, D):
     return Feedback(exercise, False, ["that is not (E_ij - D_ij) / D_ij, with 0 on the diagonal"])
 
 
+@checked(
+    "09.5",
+    "strain_matrix",
+    STRAIN_MATRIX_POINTS,
+    forbids=(
+        "dimrig.stretching:strain",
+        "dimrig.stretching:StretchLimits.strain",
+    ),
+)
 def check_strain_matrix(function):
     """Chapter 9: `function(points, D)` -> (P, P), the strain (E_ij - D_ij) / D_ij of every
     pair, 0 on the diagonal; on the strain exercise's cases."""

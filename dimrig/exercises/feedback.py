@@ -4,14 +4,16 @@ to call the reader's function, refuse a wrong shape, and name a recognised mista
 The reader's function runs in a child process of its own (forked, where the system can fork),
 under a time limit (`TIMEOUT` seconds, `set_timeout` to change it): an endless loop, a crash
 of the interpreter or a huge allocation ends that process, not the notebook. While it runs, the
-library functions and teacher's solutions that the exercises ask the reader to write are out of
-order (`forbidden()`): an answer that returns or wraps one is told to write its own. An answer
-that overruns the limit once is not run again on the exercise's other cases: one time limit
-per answer, not one per case.
+library functions that the exercise asks the reader to write (declared with the exercise,
+`registry.checked`) and the teacher's solutions are out of order (`forbidden`): an answer
+that returns or wraps one is told to write its own. An answer that overruns the limit once
+is not run again on the exercise's other cases: one time limit per answer, not one per case.
 """
 
 import abc
+import contextlib
 import copy
+import importlib
 import multiprocessing
 import pickle
 import weakref
@@ -82,46 +84,36 @@ def _out_of_order(*args, **kwargs):
     raise RuntimeError("dimrig.exercises: this function is out of order while an answer is checked")
 
 
-def forbidden():
-    """The functions an answer may not call: the library's own versions of what the exercises
-    ask for, and the teacher's solutions."""
-    from .. import reference, scenes, solve, stretching, tasks, tuning
-    from ..jacobian import (
-        geodesic_distances,
-        jacobian,
-        jacobian_unchecked,
-        point_jacobian,
-        point_jacobian_unchecked,
-        rigidity,
-        rigidity_unchecked,
-    )
+_FORBIDS = ()  # "module:name" of what the exercise being checked forbids (`forbidding`)
+
+
+@contextlib.contextmanager
+def forbidding(names):
+    """While the block runs, the answers checked may not call the functions `names`
+    ("module:name", as `registry.checked` declares them) nor the teacher's answers."""
+    global _FORBIDS
+    saved, _FORBIDS = _FORBIDS, tuple(names)
+    try:
+        yield
+    finally:
+        _FORBIDS = saved
+
+
+def _resolve(name):
+    module, _, path = name.partition(":")
+    value = importlib.import_module(module)
+    for part in path.split("."):
+        value = getattr(value, part)
+    return value
+
+
+def forbidden(names=None):
+    """The functions an answer may not call: those of `names` ("module:name"; by default what
+    the exercise being checked forbids, `forbidding`), the library's own versions of what it
+    asks for, and every teacher's answer."""
     from . import solutions
 
-    library = [
-        geodesic_distances,
-        rigidity,
-        rigidity_unchecked,
-        jacobian,  # its rotation columns hold Eq. 6's block
-        jacobian_unchecked,
-        point_jacobian,
-        point_jacobian_unchecked,
-        reference.point_jacobian,
-        reference.obstacle_avoidance,
-        solve.clamp_step,
-        solve.clamp_step_unchecked,
-        stretching.stretching_correction,
-        stretching.strain,
-        stretching.StretchLimits.correction,
-        stretching.StretchLimits.strain,
-        reference.stretching_correction,
-        tasks.Coverage.desired,
-        tasks.Coverage.error,
-        tasks.reflect,
-        scenes.cylinder_targets,
-        scenes.table_targets,
-        tuning.ucb1_normal_index,
-        tuning.UCB1Normal._choose,
-    ]
+    library = [_resolve(name) for name in (_FORBIDS if names is None else names)]
     answers = [
         value
         for name, value in vars(solutions).items()
@@ -150,11 +142,12 @@ def _same(before, after):
         return True
 
 
-def _run(function, args):
-    """function(*args) with the forbidden functions out of order: ("returned", result,
-    changed) with the indices of the arguments it changed, or ("raised", text), or
-    ("forbidden",)."""
-    for blocked in forbidden():
+def run_guarded(function, args, forbids=()):
+    """function(*args) with the functions of `forbids` ("module:name") and the teacher's
+    answers out of order (restored after): ("returned", result, changed) with the indices of
+    the arguments it changed, or ("raised", text), or ("forbidden",)."""
+    saved = {blocked: blocked.__code__ for blocked in forbidden(forbids)}
+    for blocked in saved:
         blocked.__code__ = _out_of_order.__code__
     before = copy.deepcopy(args)
     try:
@@ -163,12 +156,15 @@ def _run(function, args):
         if isinstance(error, RuntimeError) and error.args == (OUT_OF_ORDER,):
             return ("forbidden",)
         return ("raised", f"{type(error).__name__}: {error}")
+    finally:
+        for blocked, code in saved.items():
+            blocked.__code__ = code
     changed = [i for i, (a, b) in enumerate(zip(before, args, strict=True)) if not _same(a, b)]
     return ("returned", result, changed)
 
 
-def _child(connection, function, args):
-    outcome = _run(function, args)
+def _child(connection, function, args, forbids):
+    outcome = run_guarded(function, args, forbids)
     try:
         connection.send(outcome)
     except Exception:  # a result that cannot travel (a generator, a lambda, ...)
@@ -182,8 +178,9 @@ class AnswerElsewhere(abc.ABC):
     `run_answer` asks it for the outcome instead of running it here."""
 
     @abc.abstractmethod
-    def outcome(self, args, timeout):
-        """What `run_answer` gives for function(*args) under `timeout` seconds."""
+    def outcome(self, args, timeout, forbids):
+        """What `run_answer` gives for function(*args) under `timeout` seconds, with the
+        functions of `forbids` ("module:name") out of order."""
 
 
 # the answers that took longer than the limit, with that limit: not run again under it
@@ -206,28 +203,22 @@ def _remember_overrun(function, timeout):
 
 def run_answer(function, args, timeout=None):
     """Run the reader's function(*args) in a child process under the time limit; the outcome
-    as `_run` gives it, or ("timeout",), or ("died", exitcode) when the process ended without
+    as `run_guarded` gives it, or ("timeout",), or ("died", exitcode) when the process ended without
     an answer (out of memory, a crash of the interpreter). A function that timed out once
     times out again at once, unless the limit has grown since: it is not run a second time."""
     timeout = TIMEOUT if timeout is None else timeout
     if _overran(function, timeout):
         return ("timeout",)
     if isinstance(function, AnswerElsewhere):
-        outcome = function.outcome(args, timeout)
+        outcome = function.outcome(args, timeout, _FORBIDS)
         if outcome[0] == "timeout":
             _remember_overrun(function, timeout)
         return outcome
     if "fork" not in multiprocessing.get_all_start_methods():
-        # No fork on this system: no time limit either, and the blocked functions are restored.
-        saved = {blocked: blocked.__code__ for blocked in forbidden()}
-        try:
-            return _run(function, args)
-        finally:
-            for blocked, code in saved.items():
-                blocked.__code__ = code
+        return run_guarded(function, args, _FORBIDS)  # no fork on this system: no time limit either
     context = multiprocessing.get_context("fork")  # the function may be a notebook's closure
     receive, send = context.Pipe(duplex=False)
-    process = context.Process(target=_child, args=(send, function, args), daemon=True)
+    process = context.Process(target=_child, args=(send, function, args, _FORBIDS), daemon=True)
     process.start()
     send.close()
     try:

@@ -4,6 +4,7 @@ the relative prediction error the models are compared by."""
 import numpy as np
 
 from .feedback import Feedback, combine, diagnose, grade
+from .registry import checked
 
 BROYDEN_POINTS = 2
 
@@ -30,6 +31,7 @@ def _moves():
     return cases
 
 
+@checked("13.1", "broyden_update", BROYDEN_POINTS)
 def check_broyden_update(function):
     """Chapter 13: `function(J, dq, dP, learning_rate)` -> the adaptive Jacobian after one
     move, J + learning_rate (dP - J dq) dq^T / (dq^T dq) (`dimrig.models.AdaptiveJacobian`),
@@ -109,6 +111,7 @@ def _prediction_cases():
     return cases
 
 
+@checked("13.5", "prediction_error", ERROR_POINTS)
 def check_prediction_error(function):
     """Chapter 13: `function(J, dq, dP)` -> the relative error of J's prediction of a move,
     |J dq - dP| / |dP|, as the chapter compares the models."""

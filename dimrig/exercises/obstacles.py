@@ -12,6 +12,7 @@ from .. import point_jacobian
 from ..kinematics import pose_from
 from ..tasks import Coverage
 from .feedback import Feedback, call, combine, diagnose, grade
+from .registry import checked
 
 PROJECTOR_POINTS = 1.0  # Eq. 11: one line with a pseudo-inverse
 COVERAGE_POINTS = 2.0  # Section V.A: an assignment of targets to points, a threshold, a sum
@@ -63,6 +64,12 @@ def _projector_case(exercise, function, J_p):
     return Feedback(exercise, False, messages or ["close, but not the projector of Eq. 11"])
 
 
+@checked(
+    "04.1",
+    "null_space_projector",
+    PROJECTOR_POINTS,
+    forbids=("dimrig.reference:obstacle_avoidance",),
+)
 def check_null_space_projector(function):
     """Chapter 4: `function(J_p)` -> I - J_p+ J_p, the null-space projector of Eq. 11."""
     exercise = "null-space projector (Eq. 11)"
@@ -183,6 +190,12 @@ def _coverage_case(exercise, function, points, targets, covered):
     )
 
 
+@checked(
+    "05.1",
+    "coverage_desired",
+    COVERAGE_POINTS,
+    forbids=("dimrig.tasks:Coverage.desired",),
+)
 def check_coverage_desired(function):
     """Chapter 5: `function(points, targets, covered)` -> (P, 3), Section V.A's displacement."""
     exercise = "desired displacement (Section V.A)"
@@ -240,6 +253,12 @@ def _escape_case(exercise, function, pairs):
     return Feedback(exercise, False, ["that is not the unit vector away from the nearest obstacle"])
 
 
+@checked(
+    "04.5",
+    "escape_direction",
+    ESCAPE_POINTS,
+    forbids=("dimrig.reference:obstacle_avoidance",),
+)
 def check_escape_direction(function):
     """Chapter 4: `function(pairs)` -> (3,), Algorithm 2's xdot: of the (O, 2, 3) closest
     pairs (p_gripper, p_obstacle), the nearest one's (p_gripper - p_obstacle), unit length."""

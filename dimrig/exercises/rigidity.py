@@ -12,6 +12,7 @@ import numpy as np
 from .. import geodesic_distances, rigidity
 from ..kinematics import pose_from
 from .feedback import Feedback, call, combine, diagnose, grade
+from .registry import checked
 
 RIGIDITY_POINTS = 1.0  # Eqs. 3-4: a min over the grasped points and an exponential
 ROTATION_BLOCK_POINTS = 1.0  # Eq. 6: three cross products
@@ -113,6 +114,17 @@ def _rigidity_case(exercise, function, case):
     )
 
 
+@checked(
+    "01.1",
+    "rigidity",
+    RIGIDITY_POINTS,
+    forbids=(
+        "dimrig.jacobian:rigidity",
+        "dimrig.jacobian:rigidity_unchecked",
+        "dimrig.jacobian:jacobian",
+        "dimrig.jacobian:jacobian_unchecked",
+    ),
+)
 def check_rigidity(function):
     """Chapter 1/2: `function(D, grasped, k)` -> (P, G) rigidities, Eqs. 3-4."""
     exercise = "rigidity (Eqs. 3-4)"
@@ -176,6 +188,18 @@ def _rotation_case(exercise, function, R, r):
     )
 
 
+@checked(
+    "02.1",
+    "rotation_block",
+    ROTATION_BLOCK_POINTS,
+    forbids=(
+        "dimrig.jacobian:jacobian",
+        "dimrig.jacobian:jacobian_unchecked",
+        "dimrig.jacobian:point_jacobian",
+        "dimrig.jacobian:point_jacobian_unchecked",
+        "dimrig.reference:point_jacobian",
+    ),
+)
 def check_rotation_block(function):
     """Chapter 2: `function(R, r)` -> the 3 x 3 block of Eq. 6, columns R[:, n] x r."""
     exercise = "rotation block (Eq. 6)"
@@ -257,6 +281,18 @@ def _velocity_case(exercise, function, T, point, twist):
     )
 
 
+@checked(
+    "02.5",
+    "point_velocity",
+    POINT_VELOCITY_POINTS,
+    forbids=(
+        "dimrig.jacobian:jacobian",
+        "dimrig.jacobian:jacobian_unchecked",
+        "dimrig.jacobian:point_jacobian",
+        "dimrig.jacobian:point_jacobian_unchecked",
+        "dimrig.reference:point_jacobian",
+    ),
+)
 def check_point_velocity(function):
     """Chapter 2: `function(gripper_pose, point, twist)` -> (3,), the velocity of a point
     fixed to the gripper under the twist (v, w): v + (R w) x (p - t), Eq. 5 with w = 1."""
@@ -348,6 +384,12 @@ def _hop_counts(count, edges):
     return hops
 
 
+@checked(
+    "01.5",
+    "geodesic_by_hand",
+    GEODESIC_POINTS,
+    forbids=("dimrig.jacobian:geodesic_distances",),
+)
 def check_geodesic_distances(function):
     """Chapter 1: `function(rest_points, edges)` -> (P, P), the geodesic distances D of
     Section IV.A: the shortest path along the (E, 2) edges, each as long as it is at rest."""

@@ -4,6 +4,7 @@ import numpy as np
 
 from ..scenes import cylinder_targets
 from .feedback import Feedback, combine, diagnose, grade, same_points
+from .registry import checked
 
 POINTS = 2  # the exercise's weight: angles, heights and the offset, on any cylinder
 
@@ -16,6 +17,12 @@ CASES = [
 ]
 
 
+@checked(
+    "06.1",
+    "cylinder_targets_by_hand",
+    POINTS,
+    forbids=("dimrig.scenes:cylinder_targets",),
+)
 def check_cylinder_targets(function):
     """Chapter 6: `function(center, radius, height)` -> the targets of Section V.A.
 
@@ -125,6 +132,12 @@ def _rho_case(exercise, function, points, targets):
     )
 
 
+@checked(
+    "06.5",
+    "winding_rho",
+    RHO_POINTS,
+    forbids=("dimrig.tasks:Coverage.error",),
+)
 def check_winding_rho(function):
     """Chapter 6: `function(points, targets)` -> rho of the coverage task (Section V.A): the
     sum over the targets of the distance to the nearest point of the object."""

@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import geodesic_distances, stretching_correction
 from .feedback import Feedback, call, combine, diagnose, grade
+from .registry import checked
 
 STRETCHING_POINTS = 3.0  # Algorithm 1: every pair, a threshold, a split correction
 
@@ -110,6 +111,16 @@ def _case(exercise, function, points, D, lam):
     return Feedback(exercise, False, [f"point {worst}'s correction is off by {error:.3g} m"])
 
 
+@checked(
+    "03.1",
+    "stretching_correction",
+    STRETCHING_POINTS,
+    forbids=(
+        "dimrig.stretching:stretching_correction",
+        "dimrig.stretching:StretchLimits.correction",
+        "dimrig.reference:stretching_correction",
+    ),
+)
 def check_stretching_correction(function):
     """Chapter 3: `function(points, D, lam)` -> (P, 3), Algorithm 1 with its condition fixed."""
     exercise = "stretching correction (Algorithm 1)"
@@ -186,6 +197,16 @@ def _pair_case(exercise, function, points, D, lam):
     )
 
 
+@checked(
+    "03.5",
+    "stretched_pairs",
+    PAIRS_POINTS,
+    forbids=(
+        "dimrig.stretching:stretching_correction",
+        "dimrig.stretching:StretchLimits.correction",
+        "dimrig.reference:stretching_correction",
+    ),
+)
 def check_stretched_pairs(function):
     """Chapter 3: `function(points, D, lam)` -> (K, 2), the pairs (i, j), i < j, that
     Algorithm 1 pulls: those whose distance exceeds D_ij by more than lambda, in any order."""
