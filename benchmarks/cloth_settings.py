@@ -56,8 +56,9 @@ def measure(name, iterations, settle=None):
     from scipy.spatial.distance import pdist, squareform
 
     import dimrig.experiments.cloth as experiment
-    from dimrig.experiments.cloth import LAM, PAPER_SCALE, cloth_spreading
+    from dimrig.experiments.cloth import PAPER_SCALE, cloth_spreading
     from dimrig.figures.figure_runs import JITTER
+    from dimrig.params import CLOTH_SPREADING
     from dimrig.worlds import SimulationError
     from dimrig.worlds.bullet import BulletWorld
 
@@ -78,7 +79,9 @@ def measure(name, iterations, settle=None):
         return settling[-1]
 
     experiment.settle_commands = settle_commands
-    options = dict(PAPER_SCALE, **SETTINGS[name])
+    world = dict(SETTINGS[name])  # the world's options, and perhaps the clamp's radian
+    clamp = {"radian_length": world.pop("radian_length")} if "radian_length" in world else {}
+    options = dict(PAPER_SCALE, cloth={**PAPER_SCALE["cloth"], **world}, **clamp)
     start = time.perf_counter()
     try:
         history = cloth_spreading(iterations=iterations, seed=0, jitter=JITTER, **options)
@@ -93,7 +96,7 @@ def measure(name, iterations, settle=None):
     during = history.stretch[1:]
     from dimrig.stretching import StretchLimits
 
-    limits = StretchLimits(squareform(rest), LAM)
+    limits = StretchLimits(squareform(rest), CLOTH_SPREADING.lam)
     tears = []
     for t in np.flatnonzero(history.stretch > 1.0)[:20]:
         i, j, worst = limits.most_stretched(history.points[t])
@@ -106,13 +109,13 @@ def measure(name, iterations, settle=None):
         "setting": name,
         "command_s": float(np.median(spent[settling[0] :])),  # after the cloth has settled
         "rest_strain": float(history.stretch[0]),
-        "rest_pairs_past_lambda": int(np.sum(settled - rest > LAM)),
+        "rest_pairs_past_lambda": int(np.sum(settled - rest > CLOTH_SPREADING.lam)),
         "torn_iterations": int(np.sum(during > 1.0)),
         "peak_strain": float(during.max()),
         "coverage_end": float(history.coverage[-1]),
         "coverage": [float(c) for c in history.coverage[:: max(1, iterations // 8)]],
         "iterations": iterations,
-        "radian_length": options.get("radian_length", "default"),
+        "radian_length": clamp.get("radian_length", "default"),
         "wall_s": wall,
     }
 

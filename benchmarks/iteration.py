@@ -23,12 +23,12 @@ from dimrig import Controller, run
 from dimrig.experiments.cloth import (
     CLOTH_SIZE,
     COVERED,
-    LAM,
     PAPER_SCALE,
     _settle,
     corner_patch,
     settle_commands,
 )
+from dimrig.params import CLOTH_SPREADING, ROPE_WINDING
 from dimrig.scenes import CYLINDER, ROPE_START, TABLE, TABLE_TOP, cylinder_targets, table_targets
 from dimrig.tasks import Coverage
 from dimrig.worlds import BulletCloth, BulletRope
@@ -58,7 +58,7 @@ class Timed:
 # --paper-scale's settings before the study of benchmarks/cloth_settings.py: springs 120, time
 # step 1/720 s, 12 + 18 sub-steps a command, face contact
 PAPER_SCALE_BEFORE = dict(
-    n=45, covered=0.01, stiffness=120.0, dt=1 / 720, steps_per_command=12, settle_steps=18
+    PAPER_SCALE, cloth=dict(stiffness=120.0, dt=1 / 720, steps_per_command=12, settle_steps=18)
 )
 
 WORLD = {
@@ -69,8 +69,9 @@ WORLD = {
 }
 
 
-def cloth(n, covered=COVERED, **options):
-    """The spreading cloth of n x n nodes; `options` go to BulletCloth (PAPER_SCALE's)."""
+def cloth(n, covered=COVERED, cloth=None):
+    """The spreading cloth of n x n nodes; `cloth`, the world's options, go to BulletCloth
+    (PAPER_SCALE's)."""
     grasp = [corner_patch(n, corner, 2) for corner in (n * (n - 1), n * n - 1)]
     world = BulletCloth(
         n=n,
@@ -79,20 +80,16 @@ def cloth(n, covered=COVERED, **options):
         table=TABLE,
         corner=(-CLOTH_SIZE / 2, -0.6),
         height=TABLE_TOP + 0.03,
-        **options,
+        **(cloth or {}),
     )
     _settle(world, settle_commands(world))
-    controller = Controller.for_world(
-        world, k=14.0, lam=LAM, beta=400.0, alpha=0.002, rotation_scale=50.0
-    )
+    controller = Controller.for_world(world, CLOTH_SPREADING)
     return world, Coverage(table_targets(), covered=covered), controller
 
 
 def rope():
     world = BulletRope(cylinder=CYLINDER, start=ROPE_START)
-    controller = Controller.for_world(
-        world, k=10.0, lam=0.005, beta=200.0, alpha=0.003, rotation=False
-    )
+    controller = Controller.for_world(world, ROPE_WINDING)
     return world, Coverage(cylinder_targets(), covered=0.01), controller
 
 

@@ -98,14 +98,16 @@ class Controller(Controlling):
             )
 
     @classmethod
-    def for_world(cls, world, user_grippers=0, **options):
+    def for_world(cls, world, params=None, user_grippers=0, **options):
         """A Controller for what a world tells the controller: D from its natural shape
         (along its edges, if it has any), its grasp, and the twist components its grippers
         can move. In a collaborative task the first `user_grippers` belong to the user and
-        the controller moves the rest. `options` are the constructor's keywords (k, lam,
-        beta, alpha, ...)."""
+        the controller moves the rest. `params` (a `params.ControllerParams`, such as the
+        preset `params.ROPE_WINDING`) gives the constructor's keywords; `options` give them
+        too, or override them (k, lam, beta, alpha, ...)."""
         D = geodesic_distances(world.rest_points, world.edges)
-        return cls(D, world.grasped[user_grippers:], dofs=world.dofs, **options)
+        keywords = ({} if params is None else params.options()) | options
+        return cls(D, world.grasped[user_grippers:], dofs=world.dofs, **keywords)
 
     @property
     def grasped(self):

@@ -305,8 +305,11 @@ def test_the_cloth_options_reach_the_world():
     from dimrig.experiments.cloth import PAPER_SCALE
 
     assert PAPER_SCALE["n"] == 45 and PAPER_SCALE["covered"] == 0.01
-    soft = cloth_spreading(n=6, iterations=2, stiffness=5.0)
-    stiff = cloth_spreading(n=6, iterations=2, stiffness=200.0)
+    assert PAPER_SCALE["cloth"]["stiffness"] == 120.0  # the world's options, apart
+    soft = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=5.0))
+    stiff = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=200.0))
     assert stiff.stretch[-1] < soft.stretch[-1]
     with pytest.raises(ValueError, match="dt"):
-        cloth_spreading(n=6, iterations=1, dt=-1.0)
+        cloth_spreading(n=6, iterations=1, cloth=dict(dt=-1.0))
+    with pytest.raises(ValueError, match="stiffness: the controller's parameters are"):
+        cloth_spreading(n=6, iterations=1, stiffness=5.0)  # a world's option, not the controller's

@@ -4,6 +4,7 @@ import numpy as np
 
 from dimrig import Controller
 from dimrig.experiments.finite_difference import finite_difference_jacobian, prediction_errors
+from dimrig.params import PLANAR_WINDING
 from dimrig.worlds import BulletRope
 
 
@@ -28,9 +29,7 @@ def test_prediction_errors_are_relative_and_deterministic():
     commands = [np.array([[0.0, 0.004, 0.002, 0, 0, 0]])] * 2
     command = np.array([[0.003, 0.003, 0.001, 0, 0, 0]])
     with small_rope() as world:
-        controller = Controller.for_world(
-            world, k=10.0, lam=0.005, beta=200.0, alpha=0.01, rotation=False
-        )
+        controller = Controller.for_world(world, PLANAR_WINDING)
     first = prediction_errors(small_rope, commands, command, [0.003], controller)
     again = prediction_errors(small_rope, commands, command, [0.003], controller)
     assert first["fd"] == again["fd"]  # pybullet replays exactly

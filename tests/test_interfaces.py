@@ -10,6 +10,7 @@ from dimrig import interfaces, models
 from dimrig.arm import ArmController
 from dimrig.experiments import collaborative_cloth, folding_plan
 from dimrig.interfaces import JOINTS, Controlling, JacobianModel, Task, User, World
+from dimrig.params import ROPE_WINDING
 from dimrig.scenes import CYLINDER
 from dimrig.tasks import Coverage, Matching, Symmetry
 from dimrig.users import ScriptedUser, WidgetUser
@@ -174,7 +175,7 @@ def test_every_user_and_controller_keeps_its_contract():
         assert isinstance(WidgetUser(world, task, controller, folding_plan(6)), User)
         assert user.twists(world).shape == (1, 6)
     with ArmRope(n=10, length=0.25, start=(0.3, 0.0)) as arm_world:
-        arm = ArmController.for_world(arm_world, k=10.0, lam=0.005, beta=200.0, alpha=0.003)
+        arm = ArmController.for_world(arm_world, **ROPE_WINDING.options())
         assert isinstance(arm, Controlling) and tuple(arm.dofs) == tuple(arm_world.dofs)
         assert arm.grasped is arm.controller.grasped
         step = arm.step(arm_world.sense_points(), arm_world.gripper_poses(), np.ones((10, 3)))

@@ -16,10 +16,9 @@ from .cloth import (
 from .finite_difference import finite_difference_jacobian, finite_difference_study
 from .models import prediction_study
 from .planar import planar_winding, rigidity_profile
-from .rope import ROPE_STEP, arm_winding, cylinder_clearance, rope_winding
+from .rope import arm_winding, cylinder_clearance, rope_winding
 
 __all__ = [
-    "ROPE_STEP",
     "arm_winding",
     "cloth_spreading",
     "collaborative_cloth",

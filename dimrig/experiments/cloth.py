@@ -5,7 +5,8 @@ import numpy as np
 
 from .. import Controller, _checks, geodesic_distances, run
 from ..loop import Converged
-from ..scenes import BULLET_UNIT, TABLE, TABLE_HALF, TABLE_TOP, flat_grid, table_targets
+from ..params import CLOTH_SPREADING, COLLABORATIVE
+from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, flat_grid, table_targets
 from ..solve import apply_pseudo_inverse
 from ..tasks import Coverage, Symmetry
 from ..tuning import run_experiment
@@ -13,7 +14,6 @@ from ..users import ScriptedUser
 from ..worlds import BulletCloth
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
-LAM = 0.005  # Algorithm 1's lambda, 0.1 Bullet units (Sections V.B-D)
 COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (book/notes.md)
 # The paper's cloth, 45 x 45 nodes 1.1 cm apart, covering a target within 1 cm. With the 15 x 15
 # cloth's springs (40) and time step (1/240 s) it blows up in pybullet as it reaches the table
@@ -23,8 +23,10 @@ COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (bo
 # and 8 + 4 sub-steps make a command cheaper than 12 + 18 at 1/720 s (the settings tried, their
 # cost and their tears: benchmarks/README.md, benchmarks/cloth_settings.py).
 PAPER_SCALE = dict(
-    n=45, covered=0.01, stiffness=120.0, dt=1.0 / 1440.0, steps_per_command=8, settle_steps=4
-)
+    n=45,
+    covered=0.01,
+    cloth=dict(stiffness=120.0, dt=1.0 / 1440.0, steps_per_command=8, settle_steps=4),
+)  # the experiment's size and coverage radius, and (`cloth`) the world's options apart
 SETTLE_SECONDS = 50 * 10 / 240  # simulated time to let the laid cloth drape: 15 x 15's 50 commands
 GRIPPER_RADIUS = 0.005
 
@@ -50,24 +52,18 @@ def corner_patch(n, corner, pinch=2):
 
 def cloth_spreading(
     *,
-    k=14.0,
     noise=0.0,
     iterations=400,
     seed=0,
     n=15,
-    lam=LAM,
-    beta=400.0,
-    alpha=0.002,
     covered=COVERED,
-    rotation=True,
-    rotation_scale=50.0,
     pinch=2,
     jitter=0.0,
-    radian_length=BULLET_UNIT,
     converge=False,
     model=None,
+    cloth=None,
     progress=None,
-    **cloth,
+    **controller,
 ):
     """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
 
@@ -75,7 +71,9 @@ def cloth_spreading(
     and drapes over the edge when it settles; the grippers pinch the two corners of its far
     edge, which is over the table, and the targets are the table top (`table_targets`).
 
-    Rotation is on, with the rotation columns of J scaled by 50 (Section V.B). Each gripper
+    The controller's parameters are `params.CLOTH_SPREADING`, varied by `controller` (k=7.0,
+    rotation=False, ...). Rotation is on, with the rotation columns of J scaled by 50
+    (Section V.B). Each gripper
     holds the `pinch` x `pinch` nodes at its corner (`corner_patch`) and sits at their
     centre, so Eq. 6's lever arms c(i, g) - v^g are the patch's half-spacing, not zero, and
     turning a gripper moves the cloth: the rotation columns of J are non-zero and the
@@ -83,7 +81,7 @@ def cloth_spreading(
     is zero, and so are the rotation columns: rotation then does nothing (but amplify
     sensor noise, scaled by 50). `rotation=False` leaves rotation out.
 
-    The paper's parameters in metres: k 0.7 -> 14 /m, lambda 0.1 -> 0.005 m. Its beta,
+    Its beta, the paper's
     100 -> 2000 /m, stops a gripper 0.35 mm from the table, and with steps of 2 mm
     (alpha * beta = 4) the grippers oscillate: with `beta=2000.0` we measured their heights
     turning back 345 times in 400 iterations (71 at 400 /m) and a gripper coming within
@@ -93,9 +91,9 @@ def cloth_spreading(
     with 1 cm). 400 iterations by default. `jitter` (metres) moves
     where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
     (`dimrig.tuning`), and `model` a Jacobian model's spec or a list of them (a bandit over
-    models; `tuning.with_models`). `cloth` goes to `BulletCloth` (its mass, stiffness, and
-    the world's dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the paper's 45 x 45
-    cloth.
+    models; `tuning.with_models`). `cloth`, a dict, goes to `BulletCloth` (its mass,
+    stiffness, and the world's dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the
+    paper's 45 x 45 cloth, `cloth_spreading(**PAPER_SCALE)`.
     The step clamp counts a radian of gripper rotation as `radian_length` metres, by default
     the paper's Bullet unit (`scenes.BULLET_UNIT`, 0.05 m: its clamp took one norm over Bullet
     units and radians); 1.0 takes the norm over metres and radians, as printed. With
@@ -103,6 +101,7 @@ def cloth_spreading(
     less than 1 point gained over the last 100 iterations), `iterations` then being a cap.
     Returns the History, whose `coverage` is the fraction of the table's targets covered.
     """
+    params = CLOTH_SPREADING.varied(**controller)
     task = Coverage(table_targets(), covered=covered)
     grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
     corner = (-CLOTH_SIZE / 2, -0.6)
@@ -115,25 +114,19 @@ def cloth_spreading(
         height=TABLE_TOP + 0.03,
         seed=seed,
         jitter=jitter,
-        **cloth,
+        **(cloth or {}),
     ) as world:
         _settle(world, settle_commands(world))
         return run_experiment(
             world,
             task,
             iterations,
-            k=k,
             model=model,
             noise=noise,
             seed=seed,
             progress=progress,
-            lam=lam,
-            beta=beta,
-            alpha=alpha,
-            rotation=rotation,
-            rotation_scale=rotation_scale,
-            radian_length=radian_length,
             stop=Converged() if converge else None,
+            **params.options(),
         )
 
 
@@ -166,17 +159,7 @@ def _corners(n):
     return 0, n * (n - 1), n - 1, n * n - 1
 
 
-def collaborative_cloth(
-    n=14,
-    height=0.8,
-    *,
-    k=14.0,
-    lam=LAM,
-    alpha=0.01,
-    correction=True,
-    rotation=False,
-    pinch=1,
-):
+def collaborative_cloth(n=14, height=0.8, *, pinch=1, **controller):
     """The set-up of Sections V.C and V.D: (world, task, controller).
 
     A 0.5 m cloth of n x n nodes held flat in the air at its four corners, and left to
@@ -186,8 +169,10 @@ def collaborative_cloth(
     the floor, far below: at beta = 200 /m its gamma is e^-160. No avoidance between grippers
     (the paper's hand-off needs them to meet). Close the world when done (`with world:`).
 
-    Translation only, a departure from Section V.C (which used rotation, unscaled). Each
-    gripper starts on its corner node alone (`pinch=1`), where its rotation columns are zero;
+    The controller's parameters are `params.COLLABORATIVE`, varied by `controller`
+    (correction=False, rotation=True, ...). Translation only, a departure from Section V.C
+    (which used rotation, unscaled). Each gripper starts on its corner node alone
+    (`pinch=1`), where its rotation columns are zero;
     after the re-grasps of `folding_plan` it holds two or four nodes, and they are not. We
     measured the paper's way, `collaborative_folding(rotation=True)`: the same run until the
     first re-grasp, then rho at the ends of the user's next two pauses is 7.6 and 15.3 m,
@@ -203,6 +188,7 @@ def collaborative_cloth(
     6 cm off its mirror image in the second fold). Lying on the table, the stiffer cloth's
     contacts go unstable in pybullet, so spreading keeps the default.
     """
+    params = COLLABORATIVE.varied(**controller)
     world = BulletCloth(
         n=n,
         size=CLOTH_SIZE,
@@ -215,16 +201,7 @@ def collaborative_cloth(
     try:
         task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])
         _settle(world, 50)
-        controller = Controller.for_world(
-            world,
-            user_grippers=2,
-            k=k,
-            lam=lam,
-            alpha=alpha,
-            beta=200.0,
-            rotation=rotation,
-            correction=correction,
-        )
+        controller = Controller.for_world(world, params, user_grippers=2)
     except Exception:
         world.close()
         raise
@@ -353,21 +330,16 @@ def stretching_compensation(
 # -- why the paper-scale cloth stops short (chapter 7) ----------------------------------------
 
 
-def command_parts(points, gripper_poses, lam=LAM, covered=PAPER_SCALE["covered"]):
+def command_parts(points, gripper_poses, lam=CLOTH_SPREADING.lam, covered=PAPER_SCALE["covered"]):
     """(from the task, from Algorithm 1): the spreading controller's twists (G, 6) at one
     state of a run, from the task's desired displacement alone and from the stretching
     correction alone, before avoidance and the clamp (Eq. 10 is linear in the two). Their
     sum is what Eq. 10 asks for; opposite and equal, they leave the grippers still."""
     n = round(np.sqrt(len(points)))
     grasped = [corner_patch(n, corner) for corner in (n * (n - 1), n * n - 1)]
+    params = CLOTH_SPREADING.varied(lam=lam, beta=0.0, alpha=1.0)  # J and Algorithm 1 alone
     controller = Controller(
-        geodesic_distances(flat_grid(n, CLOTH_SIZE)),
-        grasped,
-        k=14.0,
-        lam=lam,
-        beta=0.0,
-        alpha=1.0,
-        rotation_scale=50.0,
+        geodesic_distances(flat_grid(n, CLOTH_SIZE)), grasped, **params.options()
     )
     task = Coverage(table_targets(), covered=covered)
     desired = task.desired(points, task.targets(points))
@@ -379,7 +351,7 @@ def command_parts(points, gripper_poses, lam=LAM, covered=PAPER_SCALE["covered"]
     )
 
 
-def stall(history, lam=LAM, covered=PAPER_SCALE["covered"], last=100):
+def stall(history, lam=CLOTH_SPREADING.lam, covered=PAPER_SCALE["covered"], last=100):
     """How a run's grippers end: per gripper, the net distance moved over the `last`
     iterations and the length of the path (metres), and, at the last state, the cosine
     between the twists the task (targets covered within `covered`) and Algorithm 1 ask for

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import Controller
 from ..scenes import ROPE_START
+from ..params import CLOTH_SPREADING, ROPE_WINDING
 from ..worlds import BulletCloth, BulletRope
 
 
@@ -115,10 +116,11 @@ def finite_difference_study(which="rope", sizes=(1e-4, 1e-3, 3e-3, 1e-2, 3e-2), 
     make_world = rope_world if which == "rope" else cloth_world
     with make_world() as world:
         G, dofs = len(world.grasped), np.asarray(world.dofs)
-        k = 10.0 if which == "rope" else 14.0
-        controller = Controller.for_world(
-            world, k=k, lam=0.005, beta=200.0, alpha=0.01, rotation=which != "rope"
-        )
+        # the experiments' J: the rope's translation only, the cloth's with its rotation columns
+        # unscaled (what a twist does to the points, not what the controller should ask)
+        params = ROPE_WINDING if which == "rope" else CLOTH_SPREADING.varied(rotation_scale=1.0)
+        controller = Controller.for_world(world, params.varied(alpha=0.01))
+        k = params.k
 
     def random_command():
         command = np.zeros((G, 6))

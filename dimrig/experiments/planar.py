@@ -3,6 +3,7 @@
 import numpy as np
 
 from .. import Controller, geodesic_distances, run
+from ..params import PLANAR_WINDING
 from ..scenes import DISC, winding_targets
 from ..tasks import Coverage
 from ..worlds import PlanarRope
@@ -10,29 +11,26 @@ from ..worlds import PlanarRope
 
 def planar_winding(
     *,
-    k=10.0,
     noise=0.0,
     iterations=300,
     seed=0,
     disc=DISC,
     n=40,
     length=1.0,
-    lam=0.005,
-    beta=200.0,
-    alpha=0.01,
     covered=0.015,
     progress=None,
+    **controller,
 ):
     """Wind a planar rope around a disc with one gripper at its end: Section V.A in 2D.
 
-    The paper's parameters converted to metres (lambda 0.1 -> 0.005 m, beta 10 -> 200 /m,
-    k per metre); translation only, as the paper found rotation unhelpful for the rope.
-    300 iterations by default. Returns the run's History.
+    The controller's parameters are `params.PLANAR_WINDING` (the paper's in metres;
+    translation only, as the paper found rotation unhelpful for the rope), varied by
+    `controller` (k=4.0, ...). 300 iterations by default. Returns the run's History.
     """
     world = PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
     task = Coverage(winding_targets(disc), covered=covered)
-    controller = Controller.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
-    return run(world, task, controller, iterations, noise=noise, seed=seed, progress=progress)
+    robot = Controller.for_world(world, PLANAR_WINDING.varied(**controller))
+    return run(world, task, robot, iterations, noise=noise, seed=seed, progress=progress)
 
 
 def rigidity_profile(twist, steps=8, **world_options):

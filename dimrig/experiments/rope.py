@@ -4,6 +4,7 @@ import numpy as np
 
 from .. import run
 from ..arm import ArmController
+from ..params import ROPE_WINDING
 from ..scenes import (
     ARM_BASE,
     CYLINDER,
@@ -18,24 +19,19 @@ from ..tuning import run_experiment
 from ..worlds import BulletRope
 from ..worlds.arm import ArmRope
 
-ROPE_STEP = 0.003  # metres: the clamp alpha of the rope's runs, so that alpha * beta < 1
-
 
 def rope_winding(
     *,
-    k=10.0,
     noise=0.0,
     iterations=800,
     seed=0,
     cylinder_radius=CYLINDER_RADIUS,
     cylinder_center=CYLINDER_CENTER,
-    lam=0.005,
-    beta=200.0,
-    alpha=ROPE_STEP,
     covered=0.01,
     jitter=0.0,
     model=None,
     progress=None,
+    **controller,
 ):
     """Wind the paper's rope (1.25 m, 50 capsules) around a cylinder beside its middle.
 
@@ -43,16 +39,15 @@ def rope_winding(
     stands at `cylinder_center`, beside the middle of the rope, so that the points the
     targets pull on first are far from the gripper, as Section V.A describes.
 
-    The paper's parameters converted to metres: lambda 0.1 -> 0.005 m, beta 10 -> 200 /m,
-    k per metre (its 0.5 -> 10 /m); translation only (Section V.A); steps of at most 3 mm, so
-    that alpha * beta < 1: the last approach to an obstacle then shrinks geometrically
-    instead of stepping through it.
-    800 iterations by default. `jitter` (metres) moves where the rope
+    The controller's parameters are `params.ROPE_WINDING` (the paper's in metres: k 10 /m,
+    translation only, steps of at most 3 mm), varied by `controller` (k=4.0, lam=..., any of
+    `params.ControllerParams`). 800 iterations by default. `jitter` (metres) moves where the rope
     is laid, drawn from `seed`, as the noise is. `k` may also be a tuner or its name ("fit",
     "ucb1", "kalman", "auto"; `dimrig.tuning`). `model` is a Jacobian model's spec, or a
     list of them for a bandit over models (`tuning.with_models`; None: the paper's, rate k).
     Returns the run's History.
     """
+    params = ROPE_WINDING.varied(**controller)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
     with BulletRope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
@@ -60,15 +55,11 @@ def rope_winding(
             world,
             task,
             iterations,
-            k=k,
             model=model,
             noise=noise,
             seed=seed,
             progress=progress,
-            lam=lam,
-            beta=beta,
-            alpha=alpha,
-            rotation=False,
+            **params.options(),
         )
 
 
@@ -89,23 +80,14 @@ def cylinder_clearance(
     return outside + inside - gripper_radius
 
 
-def arm_winding(
-    *,
-    k=10.0,
-    iterations=800,
-    seed=0,
-    lam=0.005,
-    beta=200.0,
-    alpha=ROPE_STEP,
-    base=None,
-    world=None,
-    progress=None,
-):
+def arm_winding(*, iterations=800, seed=0, base=None, world=None, progress=None, **controller):
     """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12;
-    `scenes.ARM_BASE` by default): the same task and parameters, commands in joint space
+    `scenes.ARM_BASE` by default): the same task and parameters (`params.ROPE_WINDING`, varied
+    by `controller`), commands in joint space
     (`dimrig.arm.ArmController`). `world` may be an open ArmRope to use instead (and leave
     open), to inspect afterwards; its arm stands where the world was built, so give `base`
     to the ArmRope, not here."""
+    params = ROPE_WINDING.varied(**controller)
     if world is not None and base is not None:
         raise ValueError("base must be None when world is given: build the ArmRope at the base")
     cylinder = CYLINDER
@@ -116,7 +98,7 @@ def arm_winding(
             cylinder=cylinder, seed=seed, start=ROPE_START, base=ARM_BASE if base is None else base
         )
     try:
-        arm = ArmController.for_world(world, k=k, lam=lam, beta=beta, alpha=alpha, rotation=False)
+        arm = ArmController.for_world(world, **params.options())
         return run(world, task, arm, iterations, seed=seed, progress=progress)
     finally:
         if own:

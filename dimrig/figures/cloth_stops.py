@@ -3,8 +3,8 @@ paper's lambda and with Algorithm 1 all but off, and how each run's grippers end
 
 import numpy as np
 
-from ..experiments.cloth import LAM as LAM_DEFAULT
 from ..experiments.cloth import stall
+from ..params import CLOTH_SPREADING
 from ..scenes import TABLE_TOP
 from .cloth import paper_scale_run
 from .figure_runs import PAPER_SEEDS, held
@@ -24,7 +24,7 @@ def draw_lambda_paper(out, quick, results):
     each run's grippers end (`stall`)."""
     import matplotlib.pyplot as plt
 
-    lams = (LAM_DEFAULT, LOOSE_LAMBDA)
+    lams = (CLOTH_SPREADING.lam, LOOSE_LAMBDA)
     fig, ax = plt.subplots(figsize=(7, 3.5))
     said = []
     for lam, history in zip(lams, results, strict=True):

@@ -3,7 +3,7 @@ iteration for k, and for the sensor noise."""
 
 import numpy as np
 
-from ..experiments.rope import ROPE_STEP
+from ..params import ROPE_WINDING
 from ..scenes import CYLINDER, FLOOR, ROPE_RADIUS, cylinder_targets
 from .figure_runs import SEEDS, by_value, every_seed, rope_run
 from .output import bands, listed, median_range, save
@@ -97,10 +97,10 @@ def race(times):
     return fastest, tied, every, some, never
 
 
-def at_clamp(histories, alpha=ROPE_STEP):
+def at_clamp(histories, alpha=ROPE_WINDING.alpha):
     """The share of each run's commands that the step clamp cut to its length `alpha`
-    (Algorithm 3; the rope's runs step at most `ROPE_STEP`): near 1, the gripper moves at full
-    speed nearly every step."""
+    (Algorithm 3; the rope's runs step at most `params.ROPE_WINDING.alpha`): near 1, the
+    gripper moves at full speed nearly every step."""
     return np.array(
         [np.mean(np.isclose(np.linalg.norm(h.commands, axis=(1, 2)), alpha)) for h in histories]
     )

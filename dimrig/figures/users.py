@@ -124,13 +124,15 @@ def _most_stretched_side(history, size=0.5):
 def _fig8_differs(runs, n, size=0.5):
     """Section V.D's two claims against our runs: symmetry re-established, stretching held."""
     from ..experiments import symmetry_recovery
-    from ..experiments.cloth import LAM
+    from ..params import COLLABORATIVE
 
     rho = runs[True].errors
     pairs = len(_symmetry(runs[True]).match)
     ratio, undone, verdict = symmetry_recovery(rho)
     verdict += f" ({100 * undone:.0f} % of the rise undone by the end)"
-    allowed = LAM / (size / (n - 1))  # the strain lambda allows between neighbouring nodes
+    allowed = COLLABORATIVE.lam / (
+        size / (n - 1)
+    )  # the strain lambda allows between neighbouring nodes
     strain = runs[True].stretch.max()
     return (
         f"the paper says symmetry preservation is re-established once the user's gripper comes "
