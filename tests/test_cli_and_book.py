@@ -64,6 +64,19 @@ def test_a_partial_run_keeps_the_other_rows_of_the_index(tmp_path):
     assert "- **fig5**" not in index
 
 
+def test_a_figure_of_any_name_keeps_its_row(monkeypatch):
+    """The index keeps an earlier row by the figure's registered name, whatever it is (a
+    new figure need not be called fig... or ext...)."""
+    from dimrig.figures import Figure, cli
+
+    extra = Figure("rope-curve", "a new figure", "a test", lambda quick: [], None)
+    monkeypatch.setattr(cli, "FIGURES", [*cli.FIGURES, extra])
+    first = cli._index({"rope-curve": (["rope-curve.png"], "it shows this", "and differs")}, True)
+    assert "| rope-curve | a new figure | `rope-curve.png` | it shows this |" in first
+    again = cli._index({}, True, previous=first)
+    assert "`rope-curve.png` | it shows this" in again and "- **rope-curve**: and differs" in again
+
+
 def test_paper_scale_figures_are_made_only_when_asked():
     from dimrig.figures.cli import _parse
 

@@ -46,6 +46,7 @@ from .obstacles import (
     check_escape_direction,
     check_null_space_projector,
 )
+from .registry import EXERCISES
 from .rigidity import (
     check_geodesic_distances,
     check_point_velocity,
@@ -84,3 +85,12 @@ __all__ = [
     "check_weighted_clamp",
     "check_winding_rho",
 ]
+
+
+def __getattr__(name):
+    """A checker declared with `registry.checked` in one of this package's modules but not
+    imported above (a new exercise's): `exercises.check_...` finds it all the same."""
+    for exercise in EXERCISES.values():
+        if exercise.checker.__name__ == name:
+            return exercise.checker
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

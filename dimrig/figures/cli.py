@@ -84,9 +84,10 @@ def _index(made, quick, previous=""):
     line per figure. A figure not made in this run keeps the row and the line an earlier run
     wrote for it (in `previous`, the old index), so `--only` updates rows."""
     earlier, earlier_differs = {}, {}
+    names = {figure.name for figure in FIGURES}  # a row is a figure's by its registered name
     for line in previous.splitlines():
         cells = line.split(" | ")
-        if line.startswith(("| fig", "| ext")) and len(cells) >= 3:
+        if len(cells) >= 3 and cells[0][2:] in names:
             earlier[cells[0][2:]] = line
         if line.startswith("- **") and "**: " in line:
             earlier_differs[line[4 : line.index("**: ")]] = line
