@@ -79,12 +79,26 @@ def test_the_answers_sit_under_their_exercises():
     assert headings == sorted(headings)
 
 
+@pytest.fixture(scope="module")
+def executed(tmp_path_factory):
+    """Every chapter's teacher's edition, executed (short, as DIMRIG_TEST is set) two at a
+    time: the machine's two cores, where one test at a time would leave one idle."""
+    out = tmp_path_factory.mktemp("edition")
+    try:
+        edition.build(out, run=True, log=None, jobs=2)
+        failed = {}
+    except edition.EditionFailed as error:  # each chapter's test says its own
+        failed = error.failed
+    return out, failed
+
+
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name[:2])
-def test_the_teachers_edition_runs_with_its_answers(tmp_path, path):
-    """Each chapter of the edition executes (short, as DIMRIG_TEST is set): every checked
-    answer prints "correct", and every model answer's code runs and shows something."""
-    (written,) = edition.build(tmp_path, chapters=[int(path.name[:2])], run=True, log=None)
-    cells = json.loads(written.read_text())["cells"]
+def test_the_teachers_edition_runs_with_its_answers(executed, path):
+    """Each chapter of the edition executes: every checked answer prints "correct", and
+    every model answer's code runs and shows something."""
+    out, failed = executed
+    assert path.name not in failed, failed.get(path.name)
+    cells = json.loads((out / path.name).read_text())["cells"]
     text = "\n".join(
         "".join(o.get("text", "")) for c in cells if c["cell_type"] == "code" for o in c["outputs"]
     )

@@ -19,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..executors import make_executor
 from ..exercises import solutions
 from .submission import REGISTRY
 
@@ -137,9 +138,10 @@ def execute(path, timeout=3600):
     nbformat.write(notebook, path)
 
 
-def build(out, book=BOOK, chapters=None, run=False, log=print):
+def build(out, book=BOOK, chapters=None, run=False, log=print, jobs=1):
     """Write the teacher's edition of every chapter in `book` (or of the chapter numbers in
-    `chapters`) into the folder `out`; with `run`, execute each one there too."""
+    `chapters`) into the folder `out`; with `run`, execute each one there too, `jobs` of them
+    at a time (each in a process of its own, its kernel beside it)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -151,13 +153,40 @@ def build(out, book=BOOK, chapters=None, run=False, log=print):
         edition = fill(notebook, REGISTRY.get(chapter, []), model_answers(chapter))
         target = out / path.name
         target.write_text(json.dumps(edition, indent=1, ensure_ascii=False) + "\n")
-        if run:
-            start = time.perf_counter()
-            execute(target)
-            if log:
-                log(f"{path.name}: executed in {time.perf_counter() - start:.0f} s")
         written.append(target)
+    if run:
+        failed = {}
+        with make_executor("process", max(1, min(jobs, len(written)))) as executor:
+            for target, (seconds, error) in zip(
+                written, executor.map(_timed, written), strict=True
+            ):
+                if error:
+                    failed[target.name] = error
+                elif log:
+                    log(f"{target.name}: executed in {seconds:.0f} s")
+        if failed:
+            raise EditionFailed(failed)
     return written
+
+
+class EditionFailed(RuntimeError):
+    """Some chapters of the edition failed to execute (the others were executed and
+    written): `failed` maps each one's file name to its error."""
+
+    def __init__(self, failed):
+        self.failed = failed
+        first = next(iter(failed))
+        super().__init__(f"{len(failed)} chapters failed, the first {first}: {failed[first]}")
+
+
+def _timed(path):
+    """(seconds, None) once `path` has executed, or (seconds, the error's text)."""
+    start = time.perf_counter()
+    try:
+        execute(path)
+    except Exception as error:  # a chapter's cell failed: said with its name, the rest go on
+        return time.perf_counter() - start, f"{type(error).__name__}: {str(error)[-2000:]}"
+    return time.perf_counter() - start, None
 
 
 def main(argv=None):
@@ -170,6 +199,9 @@ def main(argv=None):
         "--chapters", type=int, nargs="+", metavar="N", help="only these chapters (all)"
     )
     parser.add_argument(
+        "--jobs", type=int, default=1, help="chapters executed at a time (default 1)"
+    )
+    parser.add_argument(
         "--no-run",
         action="store_true",
         help="write the notebooks without executing them (the answers' numbers are then absent)",
@@ -180,6 +212,7 @@ def main(argv=None):
         chapters=args.chapters,
         run=not args.no_run,
         log=lambda line: print(line, file=sys.stderr),
+        jobs=args.jobs,
     )
     print(f"the teacher's edition: {len(written)} chapters in {args.out}")
     return 0

@@ -13,8 +13,8 @@ import time
 import numpy as np
 
 from .. import Controller
-from ..scenes import ROPE_START
 from ..params import CLOTH_SPREADING, ROPE_WINDING
+from ..scenes import ROPE_START
 from ..worlds import BulletCloth, BulletRope
 
 
