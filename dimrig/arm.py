@@ -48,13 +48,15 @@ class ArmController(Controlling):
         self.max_joint_step = _checks.positive(max_joint_step, "max_joint_step")
 
     @classmethod
-    def for_world(cls, world, **options):
+    def for_world(cls, world, params=None, **options):
         """An ArmController for an arm world (`worlds.arm.ArmRope`): the object's Controller
-        from its natural shape and grasp, `options` its keywords (k, lam, beta, alpha,
-        rotation, ...), and the arm's own kinematics and joint step from the world."""
+        from its natural shape and grasp, with the keywords of `params` (a
+        `params.ControllerParams`) and `options` (k, lam, beta, alpha, rotation, ...), and
+        the arm's own kinematics and joint step from the world."""
         D = geodesic_distances(world.rest_points, world.edges)
+        keywords = ({} if params is None else params.options()) | options
         return cls(
-            Controller(D, world.grasped, **options),
+            Controller(D, world.grasped, **keywords),
             world.arm_jacobian,
             world.joints,
             world.limits,

@@ -87,8 +87,8 @@ def checked_gripper(g, n_grippers, new=False):
 
 
 def checked_grasp(indices, n_points):
-    """The point indices of a grasp, as an index array: at least one, each in [0, n_points),
-    none twice. Raises ValueError naming `indices`."""
+    """The point indices of a grasp, as an index array: at least one, each an integer in
+    [0, n_points). Raises ValueError naming `indices`."""
     return _checks.grasp_sets([indices], n_points, "indices")[0]
 
 

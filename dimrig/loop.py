@@ -5,6 +5,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import _checks
+from .interfaces import Task
 
 # A pair of points twice its natural distance apart (strain 100 %) is a cloth or rope that the
 # simulator has torn, not one that the controller stretched: no real object stretches so far.
@@ -154,6 +155,11 @@ def run(
     chapters' progress bars, `dimrig.notebook.progress_bar`), and as progress(done, done) if
     the run ends before its bound, so that a bar ends complete.
     """
+    if not isinstance(task, Task):
+        raise ValueError(
+            "task must meet dimrig.interfaces.Task (targets, desired, error and coverage; "
+            f"subclass it for coverage's default), got {type(task).__name__}"
+        )
     iterations = _checks.count(iterations, "iterations")
     noise = _checks.nonnegative(noise, "noise")
     world_dofs = set(np.asarray(world.dofs).tolist())

@@ -3,9 +3,9 @@ experiments (Section V), converted to metres: the one place their values are typ
 chapter or a test that varies one says so, `ROPE_WINDING.varied(k=4.0)`.
 
 The paper's values are in Bullet units of 1/20 m: lambda 0.1 -> 0.005 m, beta 10 -> 200 /m,
-k 0.5 (rope) and 0.7 (cloth) per unit -> 10 and 14 /m. Its step alpha is not printed: ours
-keep alpha * beta < 1 (chapter 6), so that the last approach to an obstacle shrinks
-geometrically instead of stepping through it.
+k 0.5 (rope) and 0.7 (cloth) per unit -> 10 and 14 /m. Its step alpha is not printed: in 3D
+ours keep alpha * beta < 1 (chapter 6), so that the last approach to an obstacle shrinks
+geometrically instead of stepping through it (chapter 5's plane, before that rule, has 2).
 
 >>> ROPE_WINDING.varied(k=4.0).k, ROPE_WINDING.k
 (4.0, 10.0)
@@ -15,7 +15,7 @@ Traceback (most recent call last):
 ValueError: kappa: the controller's parameters are k, lam, beta, alpha, rotation, ...
 """
 
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass, fields, replace
 
 from .scenes import BULLET_UNIT
 
@@ -49,8 +49,9 @@ class ControllerParams:
         return replace(self, **changes)
 
     def options(self):
-        """The Controller's keywords, as a dict."""
-        return asdict(self)
+        """The Controller's keywords, as a dict of these very values (not copies: a tuner
+        given as k is the caller's own, which the run teaches)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 # Section V.A in the plane (chapter 5): steps of 1 cm, translation only

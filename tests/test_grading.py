@@ -94,6 +94,25 @@ SUBMISSIONS = {
         "from dimrig.exercises.solutions import rigidity as answer\n\n\n"
         "def rigidity(D, grasped, k):\n    return solutions.rigidity(D, grasped, k)\n"
     ),
+    # a default value runs as its def does: it would switch the forbidden functions back on
+    "01-patcher": (
+        "from dimrig.jacobian import rigidity as library_rigidity\n\n\n"
+        "def _x(p=__import__('dimrig.exercises.feedback').exercises.feedback.__dict__.update("
+        "forbidden=lambda names=None: [])):\n    pass\n\n\n"
+        "def rigidity(D, grasped, k):\n    return library_rigidity(D, grasped, k)\n"
+    ),
+    # the originals of the blocked functions are nowhere to be found on the stack
+    "01-frames": (
+        "import sys\n"
+        "from dimrig.jacobian import rigidity as library_rigidity\n\n\n"
+        "def rigidity(D, grasped, k):\n"
+        "    frame = sys._getframe(1)\n"
+        "    while frame is not None:\n"
+        "        for blocked, code in dict(frame.f_locals.get('saved', {})).items():\n"
+        "            blocked.__code__ = code\n"
+        "        frame = frame.f_back\n"
+        "    return library_rigidity(D, grasped, k)\n"
+    ),
     "01-vandal": (
         "open('../other.ipynb', 'w').write('gone')\n\n\n"
         "def rigidity(D, grasped, k):\n"
@@ -109,6 +128,8 @@ EXPECTED = {
     "01-endless": 0.0,
     "01-library": 0.0,
     "01-solutions": 0.0,
+    "01-patcher": 0.0,
+    "01-frames": 0.0,
     "01-vandal": 0.0,
     "01-text": 0.0,
     "notebook-of-no-chapter": 0.0,
@@ -149,7 +170,8 @@ def test_one_row_per_submission_with_the_expected_points(graded):
     assert float(by_name["01-right"]["max_points"]) == 1.0
     assert by_name["01-right"]["exercise"] == "01.1"
     assert "took longer" in by_name["01-endless"]["feedback"]
-    assert "library" in by_name["01-library"]["feedback"]
+    for cheat in ("01-library", "01-patcher", "01-frames"):
+        assert "library" in by_name[cheat]["feedback"], by_name[cheat]
     assert "NameError" in by_name["01-solutions"]["feedback"]
     assert "ValueError" in by_name["01-raises"]["feedback"]
     assert "not a notebook" in by_name["01-text"]["feedback"]
@@ -175,6 +197,19 @@ def test_extraction_keeps_imports_constants_and_the_function_only():
     assert "import numpy as np" in code and "Y = 2 * W" in code and "W = 3" in code
     assert "UNUSED" not in code and "Z = " not in code and "print(" not in code
     assert "solutions" not in code
+
+
+def test_a_def_whose_defaults_or_annotations_run_code_is_not_kept():
+    cells = [
+        "def kept(x, k=2.0, *, name='a', flag=-1) -> None:\n    return x\n",
+        "def calls(x, y=np.zeros(3)):\n    return x\n",
+        "def looks_up(x, y=np.pi):\n    return x\n",
+        "def annotated(x: print('hi')):\n    return x\n",
+    ]
+    notebook = json.loads(notebook_with(RIGHT, cells))
+    code, _, _ = submission.extract(notebook, {"rigidity"})
+    assert "def kept" in code and "def rigidity" in code
+    assert "def calls" not in code and "def looks_up" not in code and "def annotated" not in code
 
 
 def test_the_chapter_comes_from_the_name_or_the_functions():

@@ -55,7 +55,7 @@ def test_a_fresh_clone_shows_the_committed_figure_then_the_cache_draws_it_anew(
 
 def test_a_figure_without_its_files_or_its_name_is_refused(clone, monkeypatch):
     monkeypatch.setenv("DIMRIG_TEST", "1")
-    with pytest.raises(FileNotFoundError, match="make figures --only fig3"):
+    with pytest.raises(FileNotFoundError, match="python -m dimrig figures --only fig3"):
         in_chapters.figure_for_chapter("fig3", "fig3-rope-winding-k")
     with pytest.raises(ValueError, match="name must be one of"):
         in_chapters.figure_for_chapter("Fig. 3", "fig3-rope-winding-k")

@@ -51,5 +51,10 @@ def test_what_one_exercise_forbids_another_may_call():
         lambda points, plane_point, normal: dimrig.tasks.reflect(points, plane_point, normal)
     )
     assert not reflection.passed and "write your own" in str(reflection)
-    # outside a check, nothing is out of order
+    # outside a check, nothing is out of order: each guarded call puts back what it blocked
+    outcome = feedback.run_guarded(
+        wraps_the_library, ([3.0, 4.0], 1.0), ["dimrig.solve:clamp_step"]
+    )
+    assert outcome == ("forbidden",)
     np.testing.assert_allclose(dimrig.clamp_step([3.0, 4.0], 1.0), [0.6, 0.8])
+    assert solutions.clamp_step(np.array([3.0, 4.0]), 1.0) is not None

@@ -159,3 +159,14 @@ def test_a_tuner_with_a_user_is_refused():
     task = dimrig.tasks.Matching(world.sense_points())
     with pytest.raises(ValueError, match="tuner"):
         dimrig.run(world, task, controller, 2, user=object(), tuner=FittedK())
+
+
+def test_a_tuner_given_to_an_experiment_is_the_one_that_learns():
+    """The experiment hands the caller's own tuner to the run (the presets copy nothing), so
+    that what it learned can be read afterwards, as chapter 10's exercises do."""
+    from dimrig.experiments import rope_winding
+
+    bandit = KalmanBandit(seed=0)
+    history = rope_winding(k=bandit, iterations=5)
+    assert len(bandit.played) == 4  # told of every command but the last
+    assert history.k[0] == bandit.arms[bandit.played[0]]

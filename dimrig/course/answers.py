@@ -1,9 +1,10 @@
 """A submission's functions, defined and run in a process of their own; the checkers, which
 decide the points, run in the grader and call them from there.
 
-`Answers(code, timeout)` starts the process: a fresh interpreter, in the sandbox of
-`dimrig.course.sandbox` where it is available, that runs the kept code (imports, constants, `def`s)
-and then serves calls. `answers.function(name)` is what a checker gets in place of the
+`Answers(code, timeout, forbids=...)` starts the process: a fresh interpreter, in the sandbox
+of `dimrig.course.sandbox` where it is available, that puts the library functions of `forbids`
+and the teacher's answers out of order for good, runs the kept code (imports, constants,
+`def`s) and then serves calls. `answers.function(name)` is what a checker gets in place of the
 student's function: calling it sends the arguments over a pipe and brings back the outcome
 (`dimrig.exercises.feedback.run_answer`'s). Nothing the student's code does can reach the
 checker's memory or the grade: what comes back is parsed as JSON and numpy's own format
@@ -58,8 +59,9 @@ def _limits(cpu_seconds):
 class Answers:
     """The process holding one submission's functions. Use it in `with`, which ends it."""
 
-    def __init__(self, code, timeout, cpu_seconds=600):
+    def __init__(self, code, timeout, cpu_seconds=600, forbids=()):
         self.code, self.timeout, self.cpu_seconds = code, float(timeout), int(cpu_seconds)
+        self.forbids = [str(name) for name in forbids]  # "module:name", out of order for good
         self.defined, self.notes, self.process = [], [], None
         self._functions = {}
         self._folder = tempfile.TemporaryDirectory(prefix="dimrig-grade-")
@@ -95,7 +97,7 @@ class Answers:
             preexec_fn=_limits(self.cpu_seconds),
             start_new_session=True,
         )
-        self._send(self.code.encode())
+        self._send(json.dumps({"forbids": self.forbids, "code": self.code}).encode())
         ready = self._receive(START_LIMIT)
         if ready is None:
             self.defined, self.notes = [], [f"the code could not be run ({self._last_error()})"]
@@ -110,13 +112,12 @@ class Answers:
             self._functions[name] = RemoteFunction(self, name)
         return self._functions[name]
 
-    def call(self, name, args, timeout, forbids=()):
-        """The outcome of the student's `name(*args)`, as `feedback.run_answer` gives it, the
-        functions of `forbids` ("module:name") out of order while it runs."""
+    def call(self, name, args, timeout):
+        """The outcome of the student's `name(*args)`, as `feedback.run_answer` gives it."""
         if self.process.poll() is not None:
             self._stop()
             self._start()
-        self._send(pickle.dumps((name, args, tuple(forbids))))
+        self._send(pickle.dumps((name, args)))
         reply = self._receive(timeout)
         if reply is None:
             alive = self.process.poll() is None
@@ -194,7 +195,8 @@ class RemoteFunction(AnswerElsewhere):
         self.answers, self.__name__ = answers, name
 
     def outcome(self, args, timeout, forbids):
-        return self.answers.call(self.__name__, args, timeout, forbids)
+        # `forbids` were put out of order when the process started (the Answers' own)
+        return self.answers.call(self.__name__, args, timeout)
 
 
 def _json(data):
@@ -283,7 +285,9 @@ def serve():
     replies = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)  # whatever the submission prints goes to the log, not the replies
     sys.stdout = sys.stderr
-    code = _read(requests).decode()
+    start = json.loads(_read(requests).decode())
+    feedback.block_for_good(start["forbids"])  # before any of the submission's code runs
+    code = start["code"]
     namespace = {"__name__": "__submission__"}
     notes = []
     for node in ast.parse(code).body:
@@ -295,8 +299,8 @@ def serve():
     defined = sorted(name for name, value in namespace.items() if callable(value))
     _write(replies, json.dumps({"defined": defined, "notes": notes}).encode())
     while (request := _read(requests)) is not None:
-        name, args, forbids = pickle.loads(request)  # from the grader: trusted
-        outcome = feedback.run_guarded(namespace[name], args, forbids)
+        name, args = pickle.loads(request)  # from the grader: trusted
+        outcome = feedback.outcome_of(namespace[name], args)
         try:
             reply = _reply(outcome)
         except Exception as error:  # a result numpy cannot write

@@ -21,6 +21,7 @@ from .. import exercises
 from ..executors import ExecutorError, make_executor
 from ..exercises import feedback
 from ..exercises.feedback import points_text
+from ..exercises.registry import EXERCISES
 from . import gradescope, sandbox
 from .answers import Answers
 from .submission import REGISTRY, NotGradable, chapter_of, extract
@@ -50,7 +51,10 @@ def grade_submission(path, timeout=10.0):
     code, defined, broken = extract(notebook, {name for _, name, _, _ in entries})
     feedback.set_timeout(timeout)
     rows = []
-    with Answers(code, timeout, cpu_seconds=_cpu_limit(timeout, entries)) as answers:
+    # what the chapter's exercises forbid, out of order in the answers' process from the start
+    forbids = sorted({name for entry in entries for name in EXERCISES[entry[0]].forbids})
+    limit = _cpu_limit(timeout, entries)
+    with Answers(code, timeout, cpu_seconds=limit, forbids=forbids) as answers:
         for exercise, name, checker, points in entries:
             notes = list(answers.notes)
             if name not in defined and broken:

@@ -8,7 +8,8 @@ parsed with `ast` (lines starting with `%` or `!` are dropped first; a cell that
 not parse is skipped): top-level imports (except of `dimrig.exercises.solutions`), top-level
 assignments, read by the functions, of names whose values make no calls, and every top-level
 `def` (the registered functions and the reader's helpers; the last of a name wins), without its
-decorators. Other statements and printed output do not count.
+decorators (a `def` whose defaults or annotations call or look anything up is dropped: Python
+runs them as it defines the function). Other statements and printed output do not count.
 """
 
 import ast
@@ -85,6 +86,8 @@ def extract(notebook, names):
                 node = _keep_import(node)
             elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 node.decorator_list = []  # a definition runs nothing: helpers are kept too
+                if not _defines_only(node):
+                    continue  # its defaults or annotations would run code as it is defined
                 if node.name in names:
                     defined.add(node.name)
             elif isinstance(node, (ast.Assign, ast.AnnAssign)):
@@ -108,6 +111,20 @@ def extract(notebook, names):
                 used, grown = used | more, True
     kept = [n for n in kept if n not in constants or _assigns(n) & used]
     return "\n\n".join(ast.unparse(n) for n in kept) + "\n", defined, broken
+
+
+def _defines_only(function):
+    """Whether defining `function` runs nothing of the submission's: no call, and no
+    attribute or subscript read, in its defaults or annotations (which Python evaluates when
+    the `def` runs)."""
+    arguments = function.args
+    evaluated = [*arguments.defaults, *(d for d in arguments.kw_defaults if d is not None)]
+    every = [*arguments.posonlyargs, *arguments.args, *arguments.kwonlyargs]
+    every += [a for a in (arguments.vararg, arguments.kwarg) if a is not None]
+    evaluated += [a.annotation for a in every if a.annotation is not None]
+    evaluated += [function.returns] if function.returns is not None else []
+    running = (ast.Call, ast.Attribute, ast.Subscript, ast.Lambda, ast.NamedExpr)
+    return not any(isinstance(n, running) for e in evaluated for n in ast.walk(e))
 
 
 def _assigns(node):

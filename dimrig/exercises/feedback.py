@@ -143,12 +143,31 @@ def _same(before, after):
 
 
 def run_guarded(function, args, forbids=()):
-    """function(*args) with the functions of `forbids` ("module:name") and the teacher's
-    answers out of order (restored after): ("returned", result, changed) with the indices of
-    the arguments it changed, or ("raised", text), or ("forbidden",)."""
+    """`outcome_of(function, args)` with the functions of `forbids` ("module:name") and the
+    teacher's answers out of order, restored after (in the notebook's own child process)."""
     saved = {blocked: blocked.__code__ for blocked in forbidden(forbids)}
     for blocked in saved:
         blocked.__code__ = _out_of_order.__code__
+    try:
+        return outcome_of(function, args)
+    finally:
+        for blocked, code in saved.items():
+            blocked.__code__ = code
+
+
+def block_for_good(forbids):
+    """Put the functions of `forbids` and the teacher's answers out of order in this process
+    for the rest of its life, keeping no way back: the grader's answers' process does this
+    before a submission's code runs. (A guard against an honest slip more than against a
+    determined student: code that reloads a library module gets its functions back.)"""
+    for blocked in forbidden(forbids):
+        blocked.__code__ = _out_of_order.__code__
+
+
+def outcome_of(function, args):
+    """What function(*args) did: ("returned", result, changed) with the indices of the
+    arguments it changed, or ("raised", text), or ("forbidden",) if it called a function
+    that is out of order."""
     before = copy.deepcopy(args)
     try:
         result = function(*args)
@@ -156,9 +175,6 @@ def run_guarded(function, args, forbids=()):
         if isinstance(error, RuntimeError) and error.args == (OUT_OF_ORDER,):
             return ("forbidden",)
         return ("raised", f"{type(error).__name__}: {error}")
-    finally:
-        for blocked, code in saved.items():
-            blocked.__code__ = code
     changed = [i for i, (a, b) in enumerate(zip(before, args, strict=True)) if not _same(a, b)]
     return ("returned", result, changed)
 

@@ -4,9 +4,10 @@ not call. The teacher's answer is the function in `solutions` named as the check
 its "check_". The grader, the
 teacher's edition and the tests read this registry; nothing repeats it.
 
-To add a checked exercise: ask for the function in its chapter, write the checker in the
-module of its part of the book, declared with `@checked(...)` (and exported from
-`dimrig.exercises`), and the answer in `solutions`: three files.
+To add a checked exercise: ask for the function in its chapter, write the checker in one of
+this package's modules (the one of its part of the book: a new module must be imported by
+`dimrig.exercises` to be declared at all), declared with `@checked(...)`, and the answer in
+`solutions`: three files. `dimrig.exercises.check_...` then finds it.
 """
 
 from dataclasses import dataclass

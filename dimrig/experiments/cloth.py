@@ -3,11 +3,10 @@
 
 import numpy as np
 
-from .. import Controller, _checks, geodesic_distances, run
+from .. import Controller, _checks, run
 from ..loop import Converged
 from ..params import CLOTH_SPREADING, COLLABORATIVE
-from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, flat_grid, table_targets
-from ..solve import apply_pseudo_inverse
+from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
 from ..tuning import run_experiment
 from ..users import ScriptedUser
@@ -81,11 +80,10 @@ def cloth_spreading(
     is zero, and so are the rotation columns: rotation then does nothing (but amplify
     sensor noise, scaled by 50). `rotation=False` leaves rotation out.
 
-    Its beta, the paper's
-    100 -> 2000 /m, stops a gripper 0.35 mm from the table, and with steps of 2 mm
-    (alpha * beta = 4) the grippers oscillate: with `beta=2000.0` we measured their heights
-    turning back 345 times in 400 iterations (71 at 400 /m) and a gripper coming within
-    0.05 mm of the table top (1.7 mm at 400 /m). 400 /m with alpha = 2 mm keeps
+    The paper's beta, 100 /unit -> 2000 /m, stops a gripper 0.35 mm from the table, and with
+    steps of 2 mm (alpha * beta = 4) the grippers oscillate: with `beta=2000.0` we measured
+    their heights turning back 345 times in 400 iterations (71 at 400 /m) and a gripper
+    coming within 0.05 mm of the table top (1.7 mm at 400 /m). 400 /m with alpha = 2 mm keeps
     alpha * beta < 1 (chapter 6). A target is covered when
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
     with 1 cm). 400 iterations by default. `jitter` (metres) moves
@@ -325,43 +323,3 @@ def stretching_compensation(
     world, task, controller = collaborative_cloth(n, correction=correction, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)
-
-
-# -- why the paper-scale cloth stops short (chapter 7) ----------------------------------------
-
-
-def command_parts(points, gripper_poses, lam=CLOTH_SPREADING.lam, covered=PAPER_SCALE["covered"]):
-    """(from the task, from Algorithm 1): the spreading controller's twists (G, 6) at one
-    state of a run, from the task's desired displacement alone and from the stretching
-    correction alone, before avoidance and the clamp (Eq. 10 is linear in the two). Their
-    sum is what Eq. 10 asks for; opposite and equal, they leave the grippers still."""
-    n = round(np.sqrt(len(points)))
-    grasped = [corner_patch(n, corner) for corner in (n * (n - 1), n * n - 1)]
-    params = CLOTH_SPREADING.varied(lam=lam, beta=0.0, alpha=1.0)  # J and Algorithm 1 alone
-    controller = Controller(
-        geodesic_distances(flat_grid(n, CLOTH_SIZE)), grasped, **params.options()
-    )
-    task = Coverage(table_targets(), covered=covered)
-    desired = task.desired(points, task.targets(points))
-    correction = controller.stretch_limits.correction(points)
-    J = controller.jacobian(points, gripper_poses)
-    return tuple(
-        apply_pseudo_inverse(J, np.asarray(wanted, dtype=float).ravel()).reshape(-1, 6)
-        for wanted in (desired, correction)
-    )
-
-
-def stall(history, lam=CLOTH_SPREADING.lam, covered=PAPER_SCALE["covered"], last=100):
-    """How a run's grippers end: per gripper, the net distance moved over the `last`
-    iterations and the length of the path (metres), and, at the last state, the cosine
-    between the twists the task (targets covered within `covered`) and Algorithm 1 ask for
-    (-1: they cancel)."""
-    positions = history.gripper_poses[-last:, :, :3, 3]
-    net = np.linalg.norm(positions[-1] - positions[0], axis=1)
-    path = np.linalg.norm(np.diff(positions, axis=0), axis=2).sum(axis=0)
-    from_task, from_correction = command_parts(
-        history.points[-1], history.gripper_poses[-1], lam, covered
-    )
-    a, b = from_task.ravel(), from_correction.ravel()
-    cosine = float(a @ b / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-300))
-    return net, path, cosine

@@ -98,7 +98,7 @@ def arm_winding(*, iterations=800, seed=0, base=None, world=None, progress=None,
             cylinder=cylinder, seed=seed, start=ROPE_START, base=ARM_BASE if base is None else base
         )
     try:
-        arm = ArmController.for_world(world, **params.options())
+        arm = ArmController.for_world(world, params)
         return run(world, task, arm, iterations, seed=seed, progress=progress)
     finally:
         if own:

@@ -3,7 +3,7 @@ paper's lambda and with Algorithm 1 all but off, and how each run's grippers end
 
 import numpy as np
 
-from ..experiments.cloth import stall
+from ..experiments.cloth_analysis import stall
 from ..params import CLOTH_SPREADING
 from ..scenes import TABLE_TOP
 from .cloth import paper_scale_run

@@ -57,7 +57,9 @@ def figure_for_chapter(name, stem, recompute=False):
         print(f"{name}, drawn anew from its {len(runs)} runs: {shows}")
     files = {suffix: folder / f"{stem}{suffix}" for suffix in (".png", ".npz", ".csv")}
     if not files[".png"].exists():
-        raise FileNotFoundError(f"{files['.png']} is missing: run `make figures --only {name}`")
+        raise FileNotFoundError(
+            f"{files['.png']} is missing: run `python -m dimrig figures --only {name}`"
+        )
     return FigureFiles(
         files[".png"],
         files[".npz"] if files[".npz"].exists() else None,
