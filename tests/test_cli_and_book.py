@@ -95,14 +95,14 @@ def test_paper_scale_runs_are_the_paper_s_cloth_and_share_fig5_with_fig7():
     from dimrig.experiments.cloth import PAPER_SCALE
     from dimrig.figures.cloth import fig5_paper_runs, fig7_paper_runs
 
-    runs = fig7_paper_runs(False)
+    runs = list(fig7_paper_runs(False).values())
     assert len(runs) == 10  # two noise levels, five seeds
     assert all(run.kwargs["n"] == 45 and run.kwargs["covered"] == 0.01 for run in runs)
     # on until converged, up to 2000 iterations
     assert all(run.kwargs["converge"] and run.kwargs["iterations"] == 2000 for run in runs)
     assert all(run.kwargs[key] == value for run in runs for key, value in PAPER_SCALE.items())
     noise_free = {run.key() for run in runs if run.kwargs["noise"] == 0.0}
-    assert {run.key() for run in fig5_paper_runs(False)} == noise_free  # computed once
+    assert {run.key() for run in fig5_paper_runs(False).values()} == noise_free  # computed once
 
 
 def test_paper_scale_figures_go_to_their_own_files_and_say_their_scale(tmp_path):
@@ -111,11 +111,11 @@ def test_paper_scale_figures_go_to_their_own_files_and_say_their_scale(tmp_path)
     from dimrig.experiments import cloth_spreading
     from dimrig.figures.cloth import draw_fig5_paper, draw_fig7_paper
 
-    results = [
-        cloth_spreading(n=5, iterations=4, noise=noise, covered=0.01, seed=0)
+    results = {
+        (noise, 0): cloth_spreading(n=5, iterations=4, noise=noise, covered=0.01, seed=0)
         for noise in (0.0, 0.02)
-    ]
-    paths, shows, differs = draw_fig5_paper(tmp_path, True, results[:1])
+    }  # named as fig7_paper_runs(quick=True) names its runs; Fig. 5's by seed alone
+    paths, shows, differs = draw_fig5_paper(tmp_path, True, {0: results[0.0, 0]})
     assert [p.name for p in paths] == [
         "fig5-cloth-spreading-paper-scale.png",
         "fig5-cloth-spreading-paper-scale.npz",

@@ -52,9 +52,10 @@ class Figure:
     name: str
     caption: str  # the paper's caption, shortened
     made_by: str  # the experiment and the chapter
-    runs: object  # runs(quick) -> [Run]
+    runs: object  # runs(quick) -> {name: Run}, each run named (a seed, a (value, seed), ...)
     # draw(out, quick, results) -> (written paths, what ours shows, how it compares with the
-    # paper's): the two sentences computed from the results
+    # paper's), `results` {name: result} by the names of `runs`: the two sentences computed
+    # from the results
     draw: object
     paper_scale: bool = False  # made by --paper-scale only (the 45 x 45 cloth), not by default
 

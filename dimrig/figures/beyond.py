@@ -15,9 +15,11 @@ CLOTH_KS = [3.5, 7.0, 14.0, 28.0]  # around the paper's 14 /m
 def tuning_runs(quick):
     """Rope winding and cloth spreading, each for a few fixed k and the three tuners."""
     seeds = SEEDS[quick]
-    rope = [rope_run(quick, k=k, seed=s) for k in ROPE_KS + TUNERS for s in seeds]
-    cloth = [spreading_run(quick, k=k, seed=s) for k in CLOTH_KS + TUNERS for s in seeds]
-    return rope + cloth
+    rope = {("rope", k, s): rope_run(quick, k=k, seed=s) for k in ROPE_KS + TUNERS for s in seeds}
+    cloth = {
+        ("cloth", k, s): spreading_run(quick, k=k, seed=s) for k in CLOTH_KS + TUNERS for s in seeds
+    }
+    return rope | cloth
 
 
 def _label(k):
@@ -32,14 +34,12 @@ def draw_ext1(out, quick, results):
 
     seeds = SEEDS[quick]
     methods = {"rope": ROPE_KS + TUNERS, "cloth": CLOTH_KS + TUNERS}
-    split = len(methods["rope"]) * len(seeds)
-    runs = {"rope": results[:split], "cloth": results[split:]}
     fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
     rows, arrays = [], {}
     for ax, (task, keys) in zip(axes, methods.items(), strict=True):
-        histories = np.array(runs[task], dtype=object).reshape(len(keys), len(seeds))
         curves = {}
-        for key, group in zip(keys, histories, strict=True):
+        for key in keys:
+            group = [results[task, key, s] for s in seeds]
             values = curves[key] = np.stack([h.errors for h in group])
             arrays[f"{task}_{key}_errors"] = values
             arrays[f"{task}_{key}_k"] = np.stack([h.k for h in group])
@@ -100,14 +100,14 @@ FD_SIZES = {False: [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2], True: [1e-4, 3e-3, 3e-2
 
 def fd_runs(quick):
     """The finite-difference study, on the rope and the cloth, every seed of FD_SEEDS."""
-    return [
-        Run(
+    return {
+        (which, s): Run(
             "dimrig.experiments:finite_difference_study",
             {"which": which, "sizes": FD_SIZES[quick], "history": 3 if quick else 10, "seed": s},
         )
         for which in ("rope", "cloth")
         for s in FD_SEEDS[quick]
-    ]
+    }
 
 
 def draw_ext2(out, quick, results):
@@ -122,7 +122,7 @@ def draw_ext2(out, quick, results):
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
     lines, arrays, ratios = [], {"sizes": sizes}, []
     for i, which in enumerate(("rope", "cloth")):
-        studies = results[i * seeds : (i + 1) * seeds]
+        studies = [results[which, s] for s in FD_SEEDS[quick]]
         fd = np.array([study["fd"] for study in studies])
         rigidity = np.array([study["rigidity"] for study in studies])
         color = plt.cm.tab10(i)

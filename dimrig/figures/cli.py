@@ -135,7 +135,7 @@ def main(argv=None):
         # Every requested figure's runs in one sweep first, so that no worker idles while the
         # last runs of one figure finish before the next figure's start; the figures then
         # find them in the cache (and in `fresh`, under --force).
-        everything = [run for figure in wanted for run in figure.runs(args.quick)]
+        everything = [run for figure in wanted for run in figure.runs(args.quick).values()]
         failed = None
         try:
             compute(
@@ -151,17 +151,19 @@ def main(argv=None):
             failed = error
             print(f"{error}; the figures whose runs are all done are drawn", file=sys.stderr)
         for figure in wanted:
-            if failed is not None and not cached(figure.runs(args.quick), cache):
+            named = figure.runs(args.quick)
+            if failed is not None and not cached(list(named.values()), cache):
                 print(f"{figure.name}: not drawn, some of its runs failed", file=sys.stderr)
                 continue
-            results = compute(
-                figure.runs(args.quick),
+            computed = compute(
+                list(named.values()),
                 executor=executor,
                 cache=cache,
                 force=args.force,
                 fresh=fresh,
                 progress=figure.name,
             )
+            results = dict(zip(named, computed, strict=True))  # by the names the figure gave
             paths, shows, compared = figure.draw(out, args.quick, results)
             tore = torn(results)
             made[figure.name] = (paths, f"{shows}; {tore}" if tore else shows, compared)

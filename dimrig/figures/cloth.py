@@ -41,24 +41,25 @@ def paper_scale_run(quick, noise=0.0, seed=0, **options):
     )
 
 
-def convergence(results):
-    """The sentence on how a figure's runs ended, by the book's one rule (`loop.Converged`):
-    where each run to convergence stopped, or whether fixed-length runs had converged."""
+def convergence(histories):
+    """The sentence on how a figure's runs (their Histories) ended, by the book's one rule
+    (`loop.Converged`): where each run to convergence stopped, or whether fixed-length runs
+    had converged."""
     rule = Converged()
     said = (
         f"converged meaning that, once it has gained {100 * rule.gain:.0f} point on its start, "
         f"the best coverage of the last {rule.window} iterations is less than "
         f"{100 * rule.gain:.0f} point above the best before them"
     )
-    ends = [rule.at(h.coverage) for h in results]
-    lengths = [len(h) for h in results]
+    ends = [rule.at(h.coverage) for h in histories]
+    lengths = [len(h) for h in histories]
     if all(end == length for end, length in zip(ends, lengths, strict=True)):
         return f"every run stopped when it converged ({said}), at iterations " + ", ".join(
             str(length) for length in lengths
         )
     converged = [end for end in ends if end is not None]
     return (
-        f"{len(converged)} of {len(results)} runs had converged by their {max(lengths)} "
+        f"{len(converged)} of {len(histories)} runs had converged by their {max(lengths)} "
         f"iterations ({said}"
         + (f"; at iterations {', '.join(map(str, converged))}" if converged else "")
         + ")"
@@ -66,7 +67,7 @@ def convergence(results):
 
 
 def fig5_paper_runs(quick):
-    return [paper_scale_run(quick, seed=seed) for seed in PAPER_SEEDS[quick]]
+    return {seed: paper_scale_run(quick, seed=seed) for seed in PAPER_SEEDS[quick]}
 
 
 def _uncovered_far(history, covered):
@@ -86,7 +87,8 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
     from ..viz.replay import save_replay
     from ..viz.snapshots import coverage_lines, snapshot_strip
 
-    history = results[0]
+    history = results[seeds[quick][0]]
+    results = list(results.values())  # every seed's, for the numbers and the data
     lines = coverage_lines(table_targets(), table=(TABLE_HALF, TABLE_TOP))
     n = round(np.sqrt(history.points.shape[1]))
     frames = sorted({round(f) for f in np.linspace(0, len(history) - 1, 5)})
@@ -183,19 +185,19 @@ def _paper_sigmas(quick):
 
 
 def fig7_runs(quick):
-    return [
-        spreading_run(quick, noise=s, seed=seed)
+    return {
+        (s, seed): spreading_run(quick, noise=s, seed=seed)
         for s in _cloth_sigmas(quick)
         for seed in SEEDS[quick]
-    ]
+    }
 
 
 def fig7_paper_runs(quick):
-    return [
-        paper_scale_run(quick, noise=s, seed=seed)
+    return {
+        (s, seed): paper_scale_run(quick, noise=s, seed=seed)
         for s in _paper_sigmas(quick)
         for seed in PAPER_SEEDS[quick]
-    ]
+    }
 
 
 def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS):
@@ -204,7 +206,8 @@ def draw_fig7(out, quick, results, *, stem="", sigmas=_cloth_sigmas, seeds=SEEDS
     names."""
     sigmas, seeds = sigmas(quick), seeds[quick]
     curves = by_value(sigmas, results, seeds)
-    coverage = {s: 100 * c for s, c in by_value(sigmas, results, seeds, "coverage").items()}
+    named, results = results, [results[s, seed] for s in sigmas for seed in seeds]
+    coverage = {s: 100 * c for s, c in by_value(sigmas, named, seeds, "coverage").items()}
     png, data = bands(
         out,
         f"fig7-cloth-spreading-noise{stem}",

@@ -16,11 +16,13 @@ RADIAN_LENGTHS = (BULLET_UNIT, 1.0)  # the clamp's radian: the paper's 5 cm (def
 
 def _clamped(make, quick, seeds):
     """Runs of `make` with each clamp; the default's runs are those of Figs. 5 and 7."""
-    return [
-        make(quick, seed=seed, **({} if length == BULLET_UNIT else {"radian_length": length}))
+    return {
+        (length, seed): make(
+            quick, seed=seed, **({} if length == BULLET_UNIT else {"radian_length": length})
+        )
         for length in RADIAN_LENGTHS
         for seed in seeds[quick]
-    ]
+    }
 
 
 def clamp_runs(quick):
@@ -46,10 +48,7 @@ def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
         lambda length: f"a radian counted as {100 * length:g} cm",
         ylabel="table covered (%)",
     )
-    runs = {
-        length: results[i * len(seeds) : (i + 1) * len(seeds)]
-        for i, length in enumerate(RADIAN_LENGTHS)
-    }
+    runs = {length: [results[length, seed] for seed in seeds] for length in RADIAN_LENGTHS}
     said = []
     for length, histories in runs.items():
         # per gripper and step, over the whole run: mm translated, mrad turned
@@ -68,10 +67,11 @@ def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
             f"{median_range(coverage[length][:, -1], 0)} %, each gripper translating "
             f"{median_range(moved, 2)} mm and turning {median_range(turned, 2)} mrad a step"
         )
-    n = round(np.sqrt(results[0].points.shape[1]))
+    histories = [h for each in runs.values() for h in each]
+    n = round(np.sqrt(histories[0].points.shape[1]))
     shows = (
         f"cloth {n} x {n}, median (range) over {len(seeds)} seeds; " + "; ".join(said)
-    ) + f"; {convergence(results)}"
+    ) + f"; {convergence(histories)}"
     gained = np.median(coverage[BULLET_UNIT][:, -1]) - np.median(coverage[1.0][:, -1])
     differs = (
         f"the paper's clamp took one norm over Bullet units (5 cm) and radians; ours, in metres, "

@@ -16,7 +16,10 @@ LOOSE_LAMBDA = 0.05  # metres: ten times the paper's lambda, so that Algorithm 1
 def lambda_paper_runs(quick):
     """The first seed at the paper's scale with the paper's lambda and with `LOOSE_LAMBDA`."""
     seed = PAPER_SEEDS[quick][0]
-    return [paper_scale_run(quick, seed=seed), paper_scale_run(quick, seed=seed, lam=LOOSE_LAMBDA)]
+    return {
+        CLOTH_SPREADING.lam: paper_scale_run(quick, seed=seed),
+        LOOSE_LAMBDA: paper_scale_run(quick, seed=seed, lam=LOOSE_LAMBDA),
+    }
 
 
 def draw_lambda_paper(out, quick, results):
@@ -25,6 +28,7 @@ def draw_lambda_paper(out, quick, results):
     import matplotlib.pyplot as plt
 
     lams = (CLOTH_SPREADING.lam, LOOSE_LAMBDA)
+    results = [results[lam] for lam in lams]
     fig, ax = plt.subplots(figsize=(7, 3.5))
     said = []
     for lam, history in zip(lams, results, strict=True):

@@ -49,9 +49,9 @@ def spreading_run(quick, k=14.0, noise=0.0, seed=0, **options):
 
 
 def every_seed(make):
-    """runs(quick) for the experiment `make` at its defaults, every seed: for Fig. 2 the
-    same runs as Fig. 4's 0 mm, for Fig. 5 Fig. 7's."""
-    return lambda quick: [make(quick, seed=seed) for seed in SEEDS[quick]]
+    """runs(quick) for the experiment `make` at its defaults, {seed: Run} for every seed: for
+    Fig. 2 the same runs as Fig. 4's 0 mm, for Fig. 5 Fig. 7's."""
+    return lambda quick: {seed: make(quick, seed=seed) for seed in SEEDS[quick]}
 
 
 def held(curves):
@@ -64,6 +64,7 @@ def held(curves):
 
 def by_value(values, results, seeds, field="errors"):
     """{value: (seeds, T) curves} of each History's `field` (rho by default) from results
-    listed value by value, seed by seed; runs that stopped early are `held`."""
-    curves = held([getattr(h, field) for h in results]).reshape(len(values), len(seeds), -1)
+    named (value, seed); runs that stopped early are `held`."""
+    histories = [results[value, seed] for value in values for seed in seeds]
+    curves = held([getattr(h, field) for h in histories]).reshape(len(values), len(seeds), -1)
     return dict(zip(values, curves, strict=True))

@@ -40,7 +40,8 @@ def figure_for_chapter(name, stem, recompute=False):
     if figure is None:
         names = ", ".join(figure.name for figure in FIGURES)
         raise ValueError(f"name must be one of the figures' names ({names}), not {name!r}")
-    runs = figure.runs(False)
+    named = figure.runs(False)
+    runs = list(named.values())
     shows = None
     if test_mode() or not (recompute or cached(runs)):
         folder = PROJECT / "figures"
@@ -53,7 +54,8 @@ def figure_for_chapter(name, stem, recompute=False):
     else:
         folder = PROJECT / ".cache" / "chapter-figures" / name
         folder.mkdir(parents=True, exist_ok=True)
-        _, shows, _ = figure.draw(folder, False, for_chapter(runs, name, None))
+        results = dict(zip(named, for_chapter(runs, name, None), strict=True))
+        _, shows, _ = figure.draw(folder, False, results)
         print(f"{name}, drawn anew from its {len(runs)} runs: {shows}")
     files = {suffix: folder / f"{stem}{suffix}" for suffix in (".png", ".npz", ".csv")}
     if not files[".png"].exists():

@@ -45,12 +45,14 @@ def model_runs(quick):
     """Each task's models and the bandit over them, every seed."""
     seeds = SEEDS[quick]
     make = {"rope": rope_run, "cloth": spreading_run}
-    return [
-        make[task](quick, seed=s, **({} if key is PAPER else {"model": _model_argument(key, task)}))
+    return {
+        (task, i, s): make[task](
+            quick, seed=s, **({} if key is PAPER else {"model": _model_argument(key, task)})
+        )
         for task, keys in MODELS.items()
-        for key in [*keys, BANDIT]
+        for i, key in enumerate([*keys, BANDIT])  # by its place: a spec is no dict key
         for s in seeds
-    ]
+    }
 
 
 def draw_ext3(out, quick, results):
@@ -61,16 +63,15 @@ def draw_ext3(out, quick, results):
 
     seeds = SEEDS[quick]
     fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
-    arrays, rows, parts, start = {}, [], [], 0
+    arrays, rows, parts = {}, [], []
     for ax, (task, keys) in zip(axes, MODELS.items(), strict=True):
         keys = [*keys, BANDIT]
         curves = {}
         for i in range(len(keys)):
-            group = results[start + i * len(seeds) : start + (i + 1) * len(seeds)]
+            group = [results[task, i, s] for s in seeds]
             curves[i] = np.stack([h.errors for h in group])
             arrays[f"{task}_{i}_errors"] = curves[i]
             rows.append((task, label(keys[i]), curves[i]))
-        start += len(keys) * len(seeds)
         colors = [plt.cm.tab10(i) for i in range(len(keys))]
         styles = ["--" if key is PAPER else ":" if key == BANDIT else "-" for key in keys]
         median_band(ax, curves, lambda i, keys=keys: label(keys[i]), colors, styles, alpha=0.15)

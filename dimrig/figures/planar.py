@@ -9,10 +9,14 @@ from .output import save
 def fig1_runs(quick):
     """The planar rope's end dragged sideways, then towed lengthwise."""
     steps = 4 if quick else 8
-    return [
-        Run("dimrig.experiments:rigidity_profile", {"twist": twist, "steps": steps})
-        for twist in ([0.0, 0.01, 0.0, 0.0, 0.0, 0.0], [-0.01, 0.0, 0.0, 0.0, 0.0, 0.0])
-    ]
+    twists = {
+        "sideways": [0.0, 0.01, 0.0, 0.0, 0.0, 0.0],
+        "towed": [-0.01, 0.0, 0.0, 0.0, 0.0, 0.0],
+    }
+    return {
+        name: Run("dimrig.experiments:rigidity_profile", {"twist": twist, "steps": steps})
+        for name, twist in twists.items()
+    }
 
 
 def draw_fig1(out, quick, results):
@@ -20,7 +24,7 @@ def draw_fig1(out, quick, results):
     import matplotlib.pyplot as plt
     from scipy.optimize import curve_fit
 
-    sideways, towed = results
+    sideways, towed = results["sideways"], results["towed"]
     (k_fit,), _ = curve_fit(lambda d, k: np.exp(-k * d), sideways[0], sideways[1], p0=[10.0])
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(sideways[0], sideways[1], "o", ms=4, label="end dragged sideways")

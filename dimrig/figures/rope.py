@@ -18,7 +18,8 @@ def draw_fig2(out, quick, results):
     from ..viz.replay import save_replay
     from ..viz.snapshots import snapshot_strip
 
-    history = results[0]
+    history = results[SEEDS[quick][0]]
+    results = list(results.values())  # every seed's, for the numbers
     T = len(history)
     frames = [0, T // 8, T // 4, T // 2, T - 1]
     fig = snapshot_strip(history, frames, cylinders=[CYLINDER], targets=cylinder_targets())
@@ -62,7 +63,7 @@ def _ks(quick):
 
 
 def fig3_runs(quick):
-    return [rope_run(quick, k=k, seed=seed) for k in _ks(quick) for seed in SEEDS[quick]]
+    return {(k, seed): rope_run(quick, k=k, seed=seed) for k in _ks(quick) for seed in SEEDS[quick]}
 
 
 def _reached(errors, floor, share):
@@ -115,7 +116,11 @@ def draw_fig3(out, quick, results):
         "fig3-rope-winding-k",
         curves,
         lambda k: f"k = {k:.0f} /m",
-        saved={"at_clamp": at_clamp(results).reshape(len(ks), len(seeds))},
+        saved={
+            "at_clamp": at_clamp([results[k, s] for k in ks for s in seeds]).reshape(
+                len(ks), len(seeds)
+            )
+        },
     )
     T = curves[ks[0]].shape[1]
     lowest = ks[0]
@@ -164,9 +169,11 @@ def _rope_sigmas(quick):
 
 
 def fig4_runs(quick):
-    return [
-        rope_run(quick, noise=s, seed=seed) for s in _rope_sigmas(quick) for seed in SEEDS[quick]
-    ]
+    return {
+        (s, seed): rope_run(quick, noise=s, seed=seed)
+        for s in _rope_sigmas(quick)
+        for seed in SEEDS[quick]
+    }
 
 
 def draw_fig4(out, quick, results):

@@ -14,15 +14,16 @@ USER_PACE = {False: (40, 0.003), True: (20, 0.006)}
 def fig6_runs(quick):
     """The collaborative folding, once, at the user's pace spelled out."""
     pause, speed = USER_PACE[bool(quick)]
-    return [experiment_run("collaborative_folding", quick, pause=pause, speed=speed)]
+    return {"folding": experiment_run("collaborative_folding", quick, pause=pause, speed=speed)}
 
 
 def fig8_runs(quick):
     """The stretching compensation, with the correction and without (one length only: the
     whole plan takes about 200 iterations)."""
-    return [
-        experiment_run("stretching_compensation", quick, correction=flag) for flag in (True, False)
-    ]
+    return {
+        flag: experiment_run("stretching_compensation", quick, correction=flag)
+        for flag in (True, False)
+    }
 
 
 def _pauses(history, users=2, shortest=5):
@@ -53,7 +54,7 @@ def draw_fig6(out, quick, results):
         symmetry_marks,
     )
 
-    (history,) = results
+    history = results["folding"]
     n = round(np.sqrt(history.points.shape[1]))
     task = _symmetry(history)
     spans = _pauses(history)
@@ -160,7 +161,7 @@ def draw_fig8(out, quick, results):
         symmetry_marks,
     )
 
-    runs = dict(zip((True, False), results, strict=True))
+    runs = results  # by correction: with it (True) and without
     history = runs[True]
     pulled = int(np.argmin(history.gripper_poses[:, 1, 0, 3]))  # the user's farthest pull
     frames = [0, pulled // 2, pulled, (pulled + len(history)) // 2, len(history) - 1]
