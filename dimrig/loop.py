@@ -155,13 +155,13 @@ def run(
     chapters' progress bars, `dimrig.notebook.progress_bar`), and as progress(done, done) if
     the run ends before its bound, so that a bar ends complete.
     """
+    iterations = _checks.count(iterations, "iterations")
+    noise = _checks.nonnegative(noise, "noise")
     if not isinstance(task, Task):
         raise ValueError(
             "task must meet dimrig.interfaces.Task (targets, desired, error and coverage; "
             f"subclass it for coverage's default), got {type(task).__name__}"
         )
-    iterations = _checks.count(iterations, "iterations")
-    noise = _checks.nonnegative(noise, "noise")
     world_dofs = set(np.asarray(world.dofs).tolist())
     if not set(controller.dofs.tolist()) <= world_dofs:
         raise ValueError(

@@ -182,6 +182,10 @@ CASES = {
     "covered negative": (lambda: Coverage(POINTS, covered=-1), "covered must be >= 0"),
     "iterations float": (lambda: dimrig.run(None, None, controller(), 2.5), "iterations must be"),
     "iterations zero": (lambda: dimrig.run(None, None, controller(), 0), "iterations must be"),
+    "task without the contract": (
+        lambda: dimrig.run(None, object(), controller(), 3),
+        "task must meet dimrig.interfaces.Task",
+    ),
     "noise negative": (
         lambda: dimrig.run(None, None, controller(), 3, noise=-1.0),
         "noise must be >= 0",
