@@ -7,7 +7,7 @@ import pytest
 from test_exercises import S, flipped, transposed
 
 from dimrig import exercises
-from dimrig.exercises import obstacles, rigidity, stretching
+from dimrig.exercises import jacobian_blocks, obstacles, rigidity, stretching
 from dimrig.kinematics import skew
 
 # ---- rigidity, Eqs. 3-4 ----
@@ -189,7 +189,7 @@ BANKS = [
     (
         exercises.check_rotation_block,
         S.rotation_block,
-        rigidity.ROTATION_BLOCK_POINTS,
+        jacobian_blocks.ROTATION_BLOCK_POINTS,
         ROTATION_BANK,
     ),
     (

@@ -5,41 +5,37 @@ Each `check_*` calls the reader's function on inputs chosen so that the usual mi
 the library's answer, and returns a Feedback that reads as advice, not as a traceback.
 
 - feedback      the harness: Feedback, and calling, shape-checking and grading the answer
-- rigidity      chapters 1-2: geodesic distances (Section IV.A), rigidity (Eqs. 3-4), the
-                rotation block (Eq. 6), a held point's velocity (Eq. 5)
+- registry      each checked exercise declared once (`@checked`)
+- rigidity      chapter 1: geodesic distances (Section IV.A), rigidity (Eqs. 3-4)
+- jacobian_blocks  chapter 2: the rotation block (Eq. 6), a held point's velocity (Eq. 5)
 - stretching    chapter 3: the stretching correction (Algorithm 1) and the pairs it pulls
 - obstacles     chapters 4-5: the null-space projector (Eq. 11), the way out of the nearest
                 obstacle (Algorithm 2), the desired displacement
 - clamp         chapters 5 and 7: the step clamp of Algorithm 3, as printed and in the
                 paper's units
 - rope          chapter 6: the cylinder's targets and the coverage task's rho (Section V.A)
-- cloth         chapters 7-9: the table's targets, the
-                reflection and a mirrored twist, the strain and every pair's (Section V.B-D)
-- beyond        chapters 10-12: UCB1-Normal's index and choice, a finite-difference column
-                (forward and central), the chained Jacobian, the damped least-squares step
+- cloth         chapters 7-8: the table's targets, the reflection and a mirrored twist
+- strain        chapter 9: the strain, its largest and every pair's (Section V.D)
+- bandits       chapter 10: UCB1-Normal's index and choice
+- beyond        chapters 11-12: a finite-difference column (forward and central), the chained
+                Jacobian, the damped least-squares step
 - models        chapter 13: Broyden's update of the adaptive Jacobian, a model's prediction error
 
 The teacher's answers are in `dimrig.exercises.solutions`. Importing this package needs
 numpy and scipy only: no simulator, no viewer.
 """
 
+from .bandits import check_ucb1_choice, check_ucb1_normal_index
 from .beyond import (
     check_central_difference_column,
     check_chained_jacobian,
     check_damped_least_squares,
     check_finite_difference_column,
-    check_ucb1_choice,
-    check_ucb1_normal_index,
 )
 from .clamp import check_clamp_step, check_weighted_clamp
-from .cloth import (
-    check_mirror_twist,
-    check_reflection,
-    check_strain,
-    check_strain_matrix,
-    check_table_targets,
-)
+from .cloth import check_mirror_twist, check_reflection, check_table_targets
 from .feedback import Feedback
+from .jacobian_blocks import check_point_velocity, check_rotation_block
 from .models import check_broyden_update, check_prediction_error
 from .obstacles import (
     check_coverage_desired,
@@ -47,13 +43,9 @@ from .obstacles import (
     check_null_space_projector,
 )
 from .registry import EXERCISES
-from .rigidity import (
-    check_geodesic_distances,
-    check_point_velocity,
-    check_rigidity,
-    check_rotation_block,
-)
+from .rigidity import check_geodesic_distances, check_rigidity
 from .rope import check_cylinder_targets, check_winding_rho
+from .strain import check_strain, check_strain_matrix
 from .stretching import check_stretched_pairs, check_stretching_correction
 
 __all__ = [

@@ -9,6 +9,8 @@ from ..solve import clamp_step_unchecked
 from .feedback import Feedback, combine, diagnose, grade
 from .registry import checked
 
+CLAMP_FORBIDS = ("dimrig.solve:clamp_step", "dimrig.solve:clamp_step_unchecked")  # both exercises'
+
 CLAMP_POINTS = 1.0  # Algorithm 3, lines 16-18: one norm over the whole command, one scaling
 
 
@@ -67,10 +69,7 @@ def _clamp_case(exercise, function, qdot, alpha):
     "05.5",
     "clamp_by_hand",
     CLAMP_POINTS,
-    forbids=(
-        "dimrig.solve:clamp_step",
-        "dimrig.solve:clamp_step_unchecked",
-    ),
+    forbids=CLAMP_FORBIDS,
 )
 def check_clamp_step(function):
     """Chapter 5: `function(qdot, alpha)` -> the command capped as Algorithm 3 does (lines
@@ -142,10 +141,7 @@ def _weighted_clamp_case(exercise, function, qdot, alpha, radian_length):
     "07.6",
     "weighted_clamp",
     WEIGHTED_CLAMP_POINTS,
-    forbids=(
-        "dimrig.solve:clamp_step",
-        "dimrig.solve:clamp_step_unchecked",
-    ),
+    forbids=CLAMP_FORBIDS,
 )
 def check_weighted_clamp(function):
     """Chapter 7: `function(qdot, alpha, radian_length)` -> the (G, 6) command capped as the

@@ -11,6 +11,13 @@ from .. import geodesic_distances, stretching_correction
 from .feedback import Feedback, call, combine, diagnose, grade
 from .registry import checked
 
+# both exercises rebuild Algorithm 1 (or the pairs it pulls): its library versions are out
+CORRECTION_FORBIDS = (
+    "dimrig.stretching:stretching_correction",
+    "dimrig.stretching:StretchLimits.correction",
+    "dimrig.reference:stretching_correction",
+)
+
 STRETCHING_POINTS = 3.0  # Algorithm 1: every pair, a threshold, a split correction
 
 
@@ -115,11 +122,7 @@ def _case(exercise, function, points, D, lam):
     "03.1",
     "stretching_correction",
     STRETCHING_POINTS,
-    forbids=(
-        "dimrig.stretching:stretching_correction",
-        "dimrig.stretching:StretchLimits.correction",
-        "dimrig.reference:stretching_correction",
-    ),
+    forbids=CORRECTION_FORBIDS,
 )
 def check_stretching_correction(function):
     """Chapter 3: `function(points, D, lam)` -> (P, 3), Algorithm 1 with its condition fixed."""
@@ -201,11 +204,7 @@ def _pair_case(exercise, function, points, D, lam):
     "03.5",
     "stretched_pairs",
     PAIRS_POINTS,
-    forbids=(
-        "dimrig.stretching:stretching_correction",
-        "dimrig.stretching:StretchLimits.correction",
-        "dimrig.reference:stretching_correction",
-    ),
+    forbids=CORRECTION_FORBIDS,
 )
 def check_stretched_pairs(function):
     """Chapter 3: `function(points, D, lam)` -> (K, 2), the pairs (i, j), i < j, that
