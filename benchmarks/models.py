@@ -17,7 +17,7 @@ import numpy as np
 from controller_step import cloth_case, median_seconds, rope_case
 
 import dimrig
-from dimrig import models
+from dimrig.experiments.control import model_from_spec, model_name
 
 SPECS = [
     "rigidity",
@@ -39,9 +39,9 @@ def time_case(name, case, repeats, rng):
     baseline = median_seconds(partial(paper.step, points, poses, desired, closest), repeats)
     rows = []
     for spec in SPECS:
-        model = models.from_spec(spec, paper.model)
+        model = model_from_spec(spec, paper.model)
         shaping = {key: value for key, value in options.items() if key != "rotation_scale"}
-        controller = dimrig.Controller(D, grasped, k=model, rotation=rotation, **shaping)
+        controller = dimrig.Controller(D, grasped, model=model, rotation=rotation, **shaping)
         moves = [
             (
                 rng.normal(0.0, 0.003, (len(grasped), 6)),
@@ -54,7 +54,7 @@ def time_case(name, case, repeats, rng):
         step = median_seconds(partial(controller.step, points, poses, desired, closest), repeats)
         observe = median_seconds(partial(model.observe, points, poses, *moves[-1]), repeats)
         rows.append(
-            f"| {name} | {len(points)} | {models.name(spec)} | {1000 * step:.3f} ms | "
+            f"| {name} | {len(points)} | {model_name(spec)} | {1000 * step:.3f} ms | "
             f"{step / baseline:.2f} | {1000 * observe:.3f} ms |"
         )
     return rows

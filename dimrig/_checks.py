@@ -45,7 +45,7 @@ def points(value, name="points"):
 
 def nonnegative(value, name):
     """A finite float >= 0."""
-    number = _scalar(value, name)
+    number = finite_number(value, name)
     if number < 0:
         raise ValueError(f"{name} must be >= 0, got {number}")
     return number
@@ -53,7 +53,7 @@ def nonnegative(value, name):
 
 def positive(value, name):
     """A finite float > 0."""
-    number = _scalar(value, name)
+    number = finite_number(value, name)
     if number <= 0:
         raise ValueError(f"{name} must be > 0, got {number}")
     return number
@@ -66,7 +66,8 @@ def count(value, name, minimum=1):
     return int(value)
 
 
-def _scalar(value, name):
+def finite_number(value, name):
+    """A finite float."""
     try:
         number = float(value)
     except (TypeError, ValueError):

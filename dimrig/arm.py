@@ -34,11 +34,7 @@ class ArmController(Controlling):
     def __init__(self, controller, arm_jacobian, joints, limits, max_joint_step=0.05):
         if controller.n_grippers != 1:
             raise ValueError(f"an arm has one gripper; the controller has {controller.n_grippers}")
-        if controller.model.learns:
-            raise ValueError(
-                "controller: its model learns from twists, and an arm's commands are joint "
-                "steps; give the arm's controller the paper's model (a number k)"
-            )
+        _refuse_learning(controller.model, "controller: its model")
         self.controller = controller
         self.arm_jacobian = arm_jacobian
         self.joints = joints
@@ -76,7 +72,14 @@ class ArmController(Controlling):
 
     @property
     def model(self):
+        """The object's Jacobian model; one that learns is refused (`run` tells a model the
+        command it sent, and an arm's are joint steps, not the twists a model learns from)."""
         return self.controller.model
+
+    @model.setter
+    def model(self, model):
+        _refuse_learning(model, "model")
+        self.controller.model = model
 
     @property
     def k(self):
@@ -150,3 +153,11 @@ class ArmController(Controlling):
         near_low = angles - self.limits[:, 0] < self.max_joint_step
         near_high = self.limits[:, 1] - angles < self.max_joint_step
         return (near_low & (thetadot < 0)) | (near_high & (thetadot > 0))
+
+
+def _refuse_learning(model, name):
+    if model.learns:
+        raise ValueError(
+            f"{name} learns from twists, and an arm's commands are joint steps; give the arm "
+            "a model that learns nothing (the paper's, or another rate of it)"
+        )

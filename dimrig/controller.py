@@ -14,21 +14,21 @@ from .stretching import StretchLimits
 class Controller(Controlling):
     """Algorithm 3's body: the gripper twists that move the points along `desired`.
 
-    D is the (P, P) matrix of natural-state geodesic distances, `grasped` one index array
-    per gripper. k is the rigidity rate (Eq. 4, per metre) of the paper's Jacobian, or a
-    Jacobian model (`dimrig.models`: its `jacobian` is J~, and `dimrig.run` tells it every
-    move); the controller's model is `model`. lam is the stretching tolerance
-    (Algorithm 1, metres), beta the avoidance rate (Eq. 12, per metre), alpha the largest
-    step (Algorithm 3, line 16). `rotation`, `rotation_scale` and `lever` are passed to the
-    Jacobian (Eqs. 5-8). `dofs` names the twist components the grippers can move (a planar
-    world's (0, 1, 5)): Eq. 9 is solved over those columns of J alone and the other
-    components of the command are zero. `push` is how long Algorithm 2's repulsion is:
-    "speed" (the default, scale-free) or "unit" (as printed; see `avoid_obstacle`).
-    `correction=False` leaves Algorithm 1 out (Eq. 9
-    instead of Eq. 10), for the comparison of Section V.D. `radian_length` is the length, in
-    metres, that a radian of rotation counts as in the step clamp (`clamp_step`): 1 takes
-    the norm over metres and radians as printed; the paper's clamp, in its Bullet units of
-    5 cm, counted a radian as 0.05 m (`scenes.BULLET_UNIT`).
+    D is the (P, P) matrix of natural-state geodesic distances, `grasped` one index array per
+    gripper. k is the rigidity rate (Eq. 4, per metre) of the paper's Jacobian; `model`, a
+    Jacobian model (`dimrig.models`, `dimrig.tuning`: its `jacobian` is J~, and `dimrig.run`
+    tells it every move), drives in its place if given (k is then not needed, and unused). lam
+    is the stretching tolerance (Algorithm 1, metres), beta the avoidance rate (Eq. 12, per
+    metre), alpha the largest step (Algorithm 3, line 16). `rotation`, `rotation_scale` and
+    `lever` are passed to the Jacobian (Eqs. 5-8). `dofs` names the twist components the
+    grippers can move (a planar world's (0, 1, 5)): Eq. 9 is solved over those columns of J
+    alone and the other components of the command are zero. `push` is how long Algorithm 2's
+    repulsion is: "speed" (the default, scale-free) or "unit" (as printed; see
+    `avoid_obstacle`). `correction=False` leaves Algorithm 1 out (Eq. 9 instead of Eq. 10), for
+    the comparison of Section V.D. `radian_length` is the length, in metres, that a radian of
+    rotation counts as in the step clamp (`clamp_step`): 1 takes the norm over metres and
+    radians as printed; the paper's clamp, in its Bullet units of 5 cm, counted a radian as 0.05
+    m (`scenes.BULLET_UNIT`).
 
     >>> from dimrig import geodesic_distances
     >>> rest = np.c_[np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]
@@ -45,7 +45,7 @@ class Controller(Controlling):
         D,
         grasped,
         *,
-        k,
+        k=None,
         lam,
         beta,
         alpha,
@@ -56,6 +56,7 @@ class Controller(Controlling):
         correction=True,
         push="speed",
         radian_length=1.0,
+        model=None,
     ):
         self.D = _checks.distance_matrix(D)
         self.stretch_limits = StretchLimits(self.D, lam)
@@ -78,24 +79,29 @@ class Controller(Controlling):
             None if self.radian_length == 1.0 else np.where(self.moving < 3, 1.0, radian_length)
         )
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
-        if isinstance(k, JacobianModel):
+        if model is not None:
             if self.rotation_scale != 1.0 or self.lever != "grasp":
                 raise ValueError(
-                    "rotation_scale and lever shape the paper's Jacobian, built from a number "
-                    "k; a model given as k has its own (models.DiminishingRigidity takes them)"
+                    "rotation_scale and lever shape the paper's Jacobian, built from k; a model "
+                    "has its own (models.DiminishingRigidity takes them)"
                 )
-            if isinstance(k, DiminishingRigidity):
-                self.rotation_scale, self.lever = k.rotation_scale, k.lever
-            self.model = k
-        else:
-            self.model = DiminishingRigidity(
-                self.D,
-                self._grasped,
-                k,
-                rotation=self.rotation,
-                rotation_scale=self.rotation_scale,
-                lever=self.lever,
+            if isinstance(model, DiminishingRigidity):
+                self.rotation_scale, self.lever = model.rotation_scale, model.lever
+            self.model = model
+            return
+        if k is None or isinstance(k, (str, JacobianModel)):
+            raise ValueError(
+                f"k must be a number (per metre), got {k!r}: a model that chooses k is the "
+                "Controller's `model` (the experiments' model='fit', 'ucb1', 'kalman')"
             )
+        self.model = DiminishingRigidity(
+            self.D,
+            self._grasped,
+            k,
+            rotation=self.rotation,
+            rotation_scale=self.rotation_scale,
+            lever=self.lever,
+        )
 
     @classmethod
     def for_world(cls, world, params=None, user_grippers=0, **options):
@@ -132,9 +138,10 @@ class Controller(Controlling):
                 f"model must be a Jacobian model (dimrig.interfaces.JacobianModel: jacobian, "
                 f"observe, n_points, n_grippers, grasped, k, learns), got {type(model).__name__}"
             )
-        if model.n_grippers != self.n_grippers:
+        if model.n_grippers != self.n_grippers or model.n_points != len(self.D):
             raise ValueError(
-                f"model must be for {self.n_grippers} grippers, got one for {model.n_grippers}"
+                f"model must be for {len(self.D)} points and {self.n_grippers} grippers, got "
+                f"one for {model.n_points} and {model.n_grippers}"
             )
         if isinstance(model, DiminishingRigidity) and (
             model.D.shape != self.D.shape
@@ -147,8 +154,8 @@ class Controller(Controlling):
 
     @property
     def k(self):
-        """The rigidity rate of Eq. 4 (NaN for a model without one); setting it (a tuner
-        does) recomputes the rigidity."""
+        """The rigidity rate of Eq. 4 (NaN for a model without one); setting it recomputes the
+        rigidity."""
         return float(self._model.k)
 
     @k.setter

@@ -136,7 +136,9 @@ class JacobianModel(Protocol):
     changes it or a model it holds (a run with a user refuses a model that learns: it would
     put the user's moves down to the robot). `jacobian(points, gripper_poses)` -> (3P, 6G)
     for the sensed state; `observe(points_before, gripper_poses_before, twists,
-    points_after)` is told after every move what the (G, 6) twists did.
+    points_after, rho=None)` is told after every move what the (G, 6) twists did, and rho =
+    (before, after), the task's error on the sensed points around the move (`dimrig.run`
+    always gives it; a model that needs it, a bandit, refuses None).
     """
 
     n_points: int
@@ -147,7 +149,7 @@ class JacobianModel(Protocol):
 
     def jacobian(self, points, gripper_poses): ...
 
-    def observe(self, points_before, gripper_poses_before, twists, points_after): ...
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None): ...
 
 
 @runtime_checkable

@@ -55,20 +55,6 @@ class Converged:
 
 
 @dataclass
-class Step:
-    """What one iteration did, as a tuner is told it (`run(..., tuner=)`): the sensed points
-    before and after the command, the gripper poses before it, the (G, 6) twists sent, and
-    rho before and after."""
-
-    points_before: np.ndarray
-    gripper_poses: np.ndarray
-    twists: np.ndarray
-    points_after: np.ndarray
-    error_before: float
-    error_after: float
-
-
-@dataclass
 class History:
     """What a run did, one row per iteration, each row the state when the iteration began.
 
@@ -117,7 +103,6 @@ def run(
     noise=0.0,
     seed=0,
     user=None,
-    tuner=None,
     progress=None,
     stop=None,
 ):
@@ -138,13 +123,11 @@ def run(
     controller learns its own new grasp from `world.grasped`. The run ends early once
     `user.done`. History then holds every gripper's pose, clearance and command.
 
-    The controller's Jacobian model (`controller.model`, `dimrig.models`) is told after every
-    move what it did, from the sensed points: a model that learns (`model.learns`) corrects
-    itself from it. A `tuner` (`dimrig.tuning`) chooses k, or a model, as the run goes: each
-    iteration it is told what the last command did, from the sensed points and the sensed
-    rho (what the controller could know), and hands the controller its choice (the tuner
-    then tells the models). History.k records the k of every command (NaN for a model
-    without one).
+    The controller's Jacobian model (`controller.model`, `dimrig.models`, `dimrig.tuning`) is
+    told after every move what it did, from what the controller could know: the sensed points
+    before and after, and rho on them before and after (`observe(..., rho=(before, after))`).
+    A model that learns (`model.learns`: a learned J, a fitted k, a bandit over k) adapts
+    itself from it. History.k records the k of every command (NaN for a model without one).
 
     `stop`, a rule such as `Converged()`, ends the run before `iterations` (then a cap) once
     `stop.done(coverage so far)` says so: a run to convergence, for a task with coverage. It
@@ -168,11 +151,6 @@ def run(
             f"controller.dofs {controller.dofs.tolist()} must be among the world's dofs "
             f"{sorted(world_dofs)}: build the Controller with dofs=world.dofs"
         )
-    if tuner is not None and (user is not None or not hasattr(controller, "D")):
-        raise ValueError(
-            "tuner: a tuner fits k to what the controller's own grippers did, so it needs a "
-            "Controller and no user (the user's motion would be put down to the robot)"
-        )
     if user is not None and controller.model.learns:
         raise ValueError(
             "user: a model that learns from the motion would put the user's moves down to "
@@ -187,7 +165,7 @@ def run(
             f"controller's {controller.n_grippers} make {G}"
         )
     rows = {f.name: [] for f in fields(History)}
-    last = None  # (points, poses, twists, sensed rho) of the last command, for the model or tuner
+    last = None  # (points, poses, twists, sensed rho) of the last command, for the model
     for _ in range(iterations):
         if user is not None and user.done:
             break
@@ -201,17 +179,9 @@ def run(
         sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
         poses = np.array(world.gripper_poses(), dtype=float)
         targets = task.targets(sensed)
-        sensed_error = None if tuner is None else task.error(sensed, targets)
+        sensed_error = task.error(sensed, targets)
         if last is not None:
-            if tuner is None:
-                controller.model.observe(*last[:3], sensed)
-            else:
-                tuner.observe(Step(*last[:3], sensed, last[3], sensed_error), controller)
-        if tuner is not None:
-            if hasattr(tuner, "apply"):
-                tuner.apply(controller)
-            else:  # a tuner of k alone may have only .k and .observe
-                controller.k = tuner.k
+            controller.model.observe(*last[:3], sensed, rho=(last[3], sensed_error))
         desired = task.desired(sensed, targets)
         closest = [world.closest(g) for g in range(G)]
         qdot = controller.step(sensed, poses[U:], desired, closest[U:])

@@ -6,11 +6,14 @@ later compared it with models that correct it from what the object did (McConach
 Berenson, WAFR 2016). Each model meets `dimrig.interfaces.JacobianModel`; its two methods:
 
 - `jacobian(points, gripper_poses)` -> (3P, 6G), its J for the sensed state;
-- `observe(points_before, gripper_poses_before, twists, points_after)`, told after each move
-  what the (G, 6) twists did: dq = twists.ravel(), dP = (points_after - points_before).ravel().
+- `observe(points_before, gripper_poses_before, twists, points_after, rho=None)`, told after
+  each move what the (G, 6) twists did: dq = twists.ravel(), dP = (points_after -
+  points_before).ravel(), and rho = (before, after), the sensed rho around the move.
 
-`Controller(D, grasped, k=model)` drives with any of them (a number k is the paper's model),
-and `dimrig.run` tells the controller's model every move.
+`Controller(D, grasped, k=..., model=model)` drives with any of them (without `model`, the
+paper's at rate k), and `dimrig.run` tells the controller's model every move. The models that
+choose k as the run goes (a fitted k, bandits over values of k) are in `dimrig.tuning`; the
+experiments name all of them by plain data (`experiments.control.model_from_spec`).
 """
 
 import numpy as np
@@ -18,8 +21,6 @@ import numpy as np
 from . import _checks
 from .interfaces import JacobianModel
 from .jacobian import closest_grasped, jacobian_unchecked, rigidity_unchecked
-
-KINDS = ("rigidity", "adaptive", "least_squares")  # the names of `from_spec`
 
 
 class DiminishingRigidity(JacobianModel):
@@ -84,6 +85,24 @@ class DiminishingRigidity(JacobianModel):
         """The rotation columns' rate: k unless set apart."""
         return self._k if self._k_rotation is None else self._k_rotation
 
+    def varied(self, **rates):
+        """This model at other rates (`k`, `k_rotation`), its shape otherwise the same."""
+        unknown = set(rates) - {"k", "k_rotation"}
+        if unknown:
+            raise ValueError(f"{sorted(unknown)}: a DiminishingRigidity varies k and k_rotation")
+        shape = self.shape() | {key: value for key, value in rates.items() if key != "k"}
+        return DiminishingRigidity(self.D, self.grasped, rates.get("k", self._k), **shape)
+
+    def shape(self):
+        """The keywords besides D, grasp and k that made this model: `k_rotation` (None: one
+        rate), `rotation`, `rotation_scale` and `lever`; a model like it takes them."""
+        return dict(
+            k_rotation=self._k_rotation,
+            rotation=self.rotation,
+            rotation_scale=self.rotation_scale,
+            lever=self.lever,
+        )
+
     def _weigh(self):
         self.weights = rigidity_unchecked(self.D, self._grasped, self._k)
         self.rotation_weights = (
@@ -116,7 +135,7 @@ class DiminishingRigidity(JacobianModel):
             self.rotation_weights,
         )
 
-    def observe(self, points_before, gripper_poses_before, twists, points_after):
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
         """Diminishing rigidity is fixed by D, k and the grasp: a move changes nothing."""
 
 
@@ -216,7 +235,7 @@ class AdaptiveJacobian(_Learned):
             self.J = self.start_jacobian(points, gripper_poses)
         return self.J.copy()
 
-    def observe(self, points_before, gripper_poses_before, twists, points_after):
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
         move = self._move(points_before, gripper_poses_before, twists, points_after)
         if self.J is None:
             self.J = self.start_jacobian(points_before, gripper_poses_before)
@@ -264,57 +283,13 @@ class LeastSquaresJacobian(_Learned):
         dP = np.stack([dp for _, dp in self.moves], axis=1)
         return J0 + (dP - J0 @ dQ) @ np.linalg.pinv(dQ, rcond=self.rcond)
 
-    def observe(self, points_before, gripper_poses_before, twists, points_after):
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
         move = self._move(points_before, gripper_poses_before, twists, points_after)
         if move is not None:
             self.moves = [*self.moves, move][-self.window :]
 
 
 TINY_MOVE = 1e-9  # metres (or radians): a move this small is rounding, not motion
-
-
-def from_spec(spec, paper):
-    """A model from plain data (an experiment's argument, which the run cache hashes), with
-    the experiment's own diminishing-rigidity model `paper` as its start and defaults:
-
-    - "rigidity", or {"kind": "rigidity", "k": ..., "k_rotation": ...}: `paper` with other rates;
-    - {"kind": "adaptive", "learning_rate": ...}: `AdaptiveJacobian` started from `paper`;
-    - {"kind": "least_squares", "window": ...}: `LeastSquaresJacobian` started from `paper`.
-
-    A model object is returned as it is, and a callable is called with `paper`.
-    """
-    if isinstance(spec, JacobianModel):
-        return spec
-    if callable(spec):
-        return spec(paper)
-    options = (
-        {"kind": spec} if isinstance(spec, str) else dict(spec) if isinstance(spec, dict) else None
-    )
-    if options is None or options.get("kind") not in KINDS:
-        raise ValueError(
-            f"model must be a model, one of {list(KINDS)} or a dict with 'kind' one of them, "
-            f"got {spec!r}"
-        )
-    kind = options.pop("kind")
-    allowed = {"rigidity": {"k", "k_rotation"}, "adaptive": {"learning_rate", "least"}}.get(
-        kind, {"window", "rcond", "least"}
-    )
-    if set(options) - allowed:
-        raise ValueError(
-            f"model: a {kind!r} model takes {sorted(allowed)}, got {sorted(set(options) - allowed)}"
-        )
-    rigidity = DiminishingRigidity(
-        paper.D,
-        paper.grasped,
-        options.pop("k", paper.k),
-        k_rotation=options.pop("k_rotation", paper._k_rotation),
-        rotation=paper.rotation,
-        rotation_scale=paper.rotation_scale,
-        lever=paper.lever,
-    )
-    if kind == "rigidity":
-        return rigidity
-    return (AdaptiveJacobian if kind == "adaptive" else LeastSquaresJacobian)(rigidity, **options)
 
 
 class PredictionRecorder(JacobianModel):
@@ -363,7 +338,7 @@ class PredictionRecorder(JacobianModel):
     def jacobian(self, points, gripper_poses):
         return self.driver.jacobian(points, gripper_poses)
 
-    def observe(self, points_before, gripper_poses_before, twists, points_after):
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
         dq = np.ravel(twists)
         dP = (np.asarray(points_after) - np.asarray(points_before)).ravel()
         moved = np.linalg.norm(dP)
@@ -371,24 +346,9 @@ class PredictionRecorder(JacobianModel):
             if moved > TINY_MOVE:
                 predicted = model.jacobian(points_before, gripper_poses_before) @ dq
                 errors.append(float(np.linalg.norm(predicted - dP) / moved))
-            model.observe(points_before, gripper_poses_before, twists, points_after)
+            model.observe(points_before, gripper_poses_before, twists, points_after, rho=rho)
         if all(model is not self.driver for model in self.models):
-            self.driver.observe(points_before, gripper_poses_before, twists, points_after)
-
-
-def name(spec):
-    """A short label for a model's spec, for legends and tables: "adaptive (learning_rate
-    0.1)"; a model object or a callable is named by its type."""
-    if isinstance(spec, str):
-        return spec.replace("_", " ")
-    if not isinstance(spec, dict):
-        return type(spec).__name__
-    options = {key: value for key, value in spec.items() if key != "kind"}
-    values = ", ".join(
-        f"{key} {value:g}" if isinstance(value, (int, float)) else f"{key} {value}"
-        for key, value in options.items()
-    )
-    return spec["kind"].replace("_", " ") + (f" ({values})" if values else "")
+            self.driver.observe(points_before, gripper_poses_before, twists, points_after, rho=rho)
 
 
 def _state(points, gripper_poses, n_points, n_grippers):

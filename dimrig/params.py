@@ -16,6 +16,7 @@ ValueError: kappa: the controller's parameters are k, lam, beta, alpha, rotation
 """
 
 from dataclasses import dataclass, fields, replace
+from numbers import Real
 
 from .scenes import BULLET_UNIT
 
@@ -40,6 +41,13 @@ class ControllerParams:
     push: str = "speed"
     radian_length: float = 1.0
 
+    def __post_init__(self):
+        if isinstance(self.k, bool) or not isinstance(self.k, Real):
+            raise ValueError(
+                f"k must be a number (per metre), got {self.k!r}: a model that chooses k is "
+                "the experiment's model= ('fit', 'ucb1', 'kalman'; experiments.control)"
+            )
+
     def varied(self, **changes):
         """These parameters with `changes` (dataclasses.replace, unknown names refused)."""
         names = [f.name for f in fields(self)]
@@ -49,8 +57,7 @@ class ControllerParams:
         return replace(self, **changes)
 
     def options(self):
-        """The Controller's keywords, as a dict of these very values (not copies: a tuner
-        given as k is the caller's own, which the run teaches)."""
+        """The Controller's keywords, as a dict."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 

@@ -1,94 +1,56 @@
-"""Tuning k online, the paper's future work (Section VI): two ways behind one interface.
+"""Tuning k online, the paper's future work (Section VI): Jacobian models that choose k.
 
 The diminishing-rigidity Jacobian has one free number, the rate k of Eq. 4, which the paper
-tuned by hand per task. A tuner picks k as the task runs. It has `k`, the value to use for
-the next command, `observe(step, controller)`, told after each command what happened (a
-`Step`), and `apply(controller)`, which hands the controller its choice.
+tuned by hand per task. Each way here of choosing it as the task runs is a Jacobian model
+(`dimrig.interfaces.JacobianModel`), told by `dimrig.run` after every move what the move did
+and the sensed rho before and after it (`observe(..., rho=(before, after))`):
 
-- `FittedK` fits k to what the object just did: the motion of the points against the motion
-  J(k) predicted for the last command, least squares on k, smoothed over iterations.
-- `UCB1Normal` and `KalmanBandit` choose among a fixed set of k values as arms of a
-  multi-armed bandit, rewarded by the drop in rho: UCB1-Normal (Auer, Cesa-Bianchi and
-  Fischer, 2002) and a Kalman-filter bandit (KF-MANB, Granmo and Berg, 2010), the kind of
-  bandit McConachie and Berenson later used to choose among deformable models. Their arms
-  may also be Jacobian models (`dimrig.models`), as in McConachie and Berenson's WAFR 2016
-  paper: then every model learns from every move, and the arm played drives the controller.
+- `FittedK`, a `models.DiminishingRigidity` whose k is fitted to what the object just did:
+  the motion of the points against the motion J(k) predicted for the last command, least
+  squares on k, smoothed over iterations.
+- `UCB1Normal` and `KalmanBandit`, models over arms (two or more Jacobian models; `over_k`
+  makes the paper's at several k), driving with the arm they play and rewarding it with the
+  drop in rho: UCB1-Normal (Auer, Cesa-Bianchi and Fischer, 2002) and a Kalman-filter bandit
+  (KF-MANB, Granmo and Berg, 2010), the kind of bandit McConachie and Berenson later used to
+  choose among deformable models (WAFR 2016). Every arm learns from every move, played or not.
 
-`dimrig.run(..., tuner=...)` feeds a tuner and lets it hand the controller its k or model.
+The experiments name them as their `model`: "fit", "ucb1", "kalman" (`experiments.control`).
 """
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from . import _checks, models
-from .controller import Controller
+from . import _checks
 from .interfaces import JacobianModel
-from .jacobian import closest_grasped, grasp_distances, jacobian_unchecked, rigidity_unchecked
-from .loop import Step as Step  # what a tuner is told after each command; importable from here
-from .loop import run
+from .jacobian import grasp_distances, jacobian_unchecked
+from .models import DiminishingRigidity
 
 ARMS = (2.0, 4.0, 8.0, 16.0, 32.0, 64.0)  # per metre: the bandits' k values by default
 
 
-def predicted_motion(controller, points, gripper_poses, twists, k):
-    """(P, 3) the motion J(k) qdot that `controller`'s Jacobian, with rate k and its rotation
-    columns unscaled, predicts."""
-    rigid = _rigid_motions(controller, points, gripper_poses, twists)
-    weights = rigidity_unchecked(controller.D, controller.grasped, k)
-    return np.einsum("pg,gpc->pc", weights, rigid)
+class FittedK(DiminishingRigidity):
+    """The paper's model (`models.DiminishingRigidity`, the same arguments) whose k is fitted
+    to the observed motion after each command (`fit`) and smoothed: the new k is
+    (1 - `rate`) k + `rate` k_fit, k_fit within `bounds`. Commands that barely move the
+    grippers (under `least` metres, or radians) teach little alone: they are added up, one
+    move from the first one's start to the last one's end, until together they reach `least`.
+    (Skipping them froze the fit: a k that makes the commands small never changed again.)
 
-
-def _rigid_motions(controller, points, gripper_poses, twists):
-    """(G, P, 3) the motion of every point under each gripper's twist, as if rigid (w = 1).
-
-    The rotation columns are not scaled (`rotation_scale` is 1 here): the scale of Section
-    V.B corrects the controller's choice of twist; the motion a twist makes is physics."""
-    lever = (
-        closest_grasped(controller.D, controller.grasped) if controller.lever == "grasp" else None
-    )
-    G = len(controller.grasped)
-    J = jacobian_unchecked(
-        points,
-        gripper_poses,
-        np.ones((len(points), G)),
-        lever,
-        controller.rotation,
-        1.0,
-    )
-    twists = np.asarray(twists, dtype=float)
-    return np.stack([(J[:, 6 * g : 6 * g + 6] @ twists[g]).reshape(-1, 3) for g in range(G)])
-
-
-def fit_k(controller, step, bounds=(0.0, 100.0)):
-    """The k in `bounds` whose J(k) qdot best matches the observed motion, in least squares.
-
-    The motion of point i is sum_g exp(-k d_ig) u_ig (Eqs. 4-8), u_ig the rigid motion of the
-    point under gripper g's twist: the rigid parts are computed once, and the one-dimensional
-    fit is a bounded scalar minimisation.
-    """
-    rigid = _rigid_motions(controller, step.points_before, step.gripper_poses, step.twists)
-    distance = grasp_distances(controller.D, controller.grasped)
-    observed = step.points_after - step.points_before
-
-    def misfit(k):
-        predicted = np.einsum("pg,gpc->pc", np.exp(-k * distance), rigid)
-        return float(np.sum((observed - predicted) ** 2))
-
-    return float(minimize_scalar(misfit, bounds=bounds, method="bounded").x)
-
-
-class FittedK:
-    """k fitted to the observed motion after each command (`fit_k`), smoothed: the new k is
-    (1 - `rate`) k + `rate` k_fit. Commands that barely move the grippers (under `least`
-    metres, or radians) teach little alone: they are added up, one move from the first one's
-    start to the last one's end, until together they reach `least`. (Skipping them froze
-    the tuner: a k that makes the commands small never changed again.)
-
-    The controller the tuner fits for is given at `observe` (`run` passes its own).
+    >>> from dimrig import geodesic_distances
+    >>> rest = np.c_[np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]
+    >>> model = FittedK(geodesic_distances(rest), [[0]], k=10.0, rotation=False, rate=1.0)
+    >>> pull = np.array([[0.0, 0.01, 0, 0, 0, 0]])
+    >>> moved = rest + np.exp(-3.0 * rest[:, :1]) * pull[0, :3]  # an object of k = 3 /m
+    >>> model.observe(rest, np.eye(4)[None], pull, moved)
+    >>> round(model.k, 3)
+    3.0
     """
 
-    def __init__(self, k=10.0, rate=0.2, bounds=(0.0, 100.0), least=1e-4):
-        self.k = _checks.nonnegative(k, "k")
+    learns = True
+
+    def __init__(self, D, grasped, k, *, rate=0.2, bounds=(0.0, 100.0), least=1e-4, **shape):
+        self.pending = None  # the small moves added up so far: (points, poses, twists)
+        super().__init__(D, grasped, k, **shape)
         self.rate = _checks.positive(rate, "rate")
         if self.rate > 1:
             raise ValueError(f"rate must be in (0, 1], got {rate}")
@@ -98,85 +60,180 @@ class FittedK:
         self.bounds = (low, high)
         self.least = _checks.nonnegative(least, "least")
         self.fits = []  # each fitted k, before smoothing
-        self.pending = None  # the small moves added up so far, as one Step
 
-    def apply(self, controller):
-        controller.k = self.k
+    @classmethod
+    def like(cls, model, **options):
+        """A FittedK started from `model` (a `models.DiminishingRigidity`): its D, grasp, k and
+        shape; `options` are FittedK's own (rate, bounds, least)."""
+        if not isinstance(model, DiminishingRigidity):
+            raise ValueError(f"model must be a DiminishingRigidity, got {type(model).__name__}")
+        return cls(model.D, model.grasped, model.k, **model.shape(), **options)
 
-    def observe(self, step, controller):
-        if self.pending is not None:
-            step = Step(
-                self.pending.points_before,
-                self.pending.gripper_poses,
-                self.pending.twists + step.twists,
-                step.points_after,
-                self.pending.error_before,
-                step.error_after,
+    @DiminishingRigidity.grasped.setter
+    def grasped(self, grasped):
+        """A re-grasp: the moves added up under the old grasp are dropped."""
+        DiminishingRigidity.grasped.fset(self, grasped)
+        self.pending = None
+
+    def predicted_motion(self, points, gripper_poses, twists, k):
+        """(P, 3) the motion J(k) qdot predicts for this model's shape at rate k (its rotation
+        rate apart if it has one), the rotation columns unscaled: `rotation_scale` corrects
+        the controller's choice of twist (Section V.B); the motion a twist makes is physics."""
+        translation, rotation = self._rigid_motions(points, gripper_poses, twists)
+        distance = grasp_distances(self.D, self.grasped)
+        k_rotation = k if self._k_rotation is None else self._k_rotation
+        return _weighed(
+            np.exp(-k * distance), np.exp(-k_rotation * distance), translation, rotation
+        )
+
+    def fit(self, points_before, gripper_poses, twists, points_after):
+        """The k in `bounds` whose J(k) qdot best matches the observed motion, in least squares.
+
+        The motion of point i is sum_g exp(-k d_ig) u_ig (Eqs. 4-8), u_ig the rigid motion of
+        the point under gripper g's twist: the rigid parts are computed once, and the
+        one-dimensional fit is a bounded scalar minimisation."""
+        translation, rotation = self._rigid_motions(points_before, gripper_poses, twists)
+        distance = grasp_distances(self.D, self.grasped)
+        rotation_weights = (
+            None if self._k_rotation is None else np.exp(-self._k_rotation * distance)
+        )
+        observed = points_after - points_before
+
+        def misfit(k):
+            weights = np.exp(-k * distance)
+            predicted = _weighed(
+                weights,
+                weights if rotation_weights is None else rotation_weights,
+                translation,
+                rotation,
             )
-        if np.abs(step.twists).max() < self.least:
-            self.pending = step
+            return float(np.sum((observed - predicted) ** 2))
+
+        return float(minimize_scalar(misfit, bounds=self.bounds, method="bounded").x)
+
+    def _rigid_motions(self, points, gripper_poses, twists):
+        """(G, P, 3) twice: the motion of every point under each gripper's translation and
+        under its rotation, as if rigid (w = 1). With one rate for both, the first holds the
+        whole twist's motion and the second is None."""
+        G = self.n_grippers
+        J = jacobian_unchecked(
+            points, gripper_poses, np.ones((len(points), G)), self.lever_points, self.rotation, 1.0
+        )
+        twists = np.asarray(twists, dtype=float)
+        blocks = [J[:, 6 * g : 6 * g + 6] for g in range(G)]
+        if self._k_rotation is None:
+            return np.stack([(b @ twists[g]).reshape(-1, 3) for g, b in enumerate(blocks)]), None
+        translation = [(b[:, :3] @ twists[g, :3]).reshape(-1, 3) for g, b in enumerate(blocks)]
+        rotation = [(b[:, 3:] @ twists[g, 3:]).reshape(-1, 3) for g, b in enumerate(blocks)]
+        return np.stack(translation), np.stack(rotation)
+
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
+        """Fit k to this move (added to the small ones before it) and smooth it in."""
+        points_before = _checks.finite_array(points_before, "points_before", (self.n_points, 3))
+        points_after = _checks.finite_array(points_after, "points_after", (self.n_points, 3))
+        gripper_poses_before = _checks.poses(gripper_poses_before, self.n_grippers)
+        twists = _checks.finite_array(twists, "twists", (self.n_grippers, 6))
+        if self.pending is not None:
+            points_before, gripper_poses_before, earlier = self.pending
+            twists = earlier + twists
+        if np.abs(twists).max() < self.least:
+            self.pending = (points_before, gripper_poses_before, twists)
             return
         self.pending = None
-        fitted = fit_k(controller, step, self.bounds)
+        fitted = self.fit(points_before, gripper_poses_before, twists, points_after)
         self.fits.append(fitted)
         self.k = (1.0 - self.rate) * self.k + self.rate * fitted
 
 
-class _Bandit:
-    """What both bandits share: the arms (k values, or Jacobian models), the arm played, the
-    rewards seen."""
+def _weighed(weights, rotation_weights, translation, rotation):
+    """sum_g w_g u_g over the grippers: (P, 3), from (P, G) weights and (G, P, 3) motions."""
+    moved = np.einsum("pg,gpc->pc", weights, translation)
+    if rotation is None:
+        return moved
+    return moved + np.einsum("pg,gpc->pc", rotation_weights, rotation)
 
-    def __init__(self, arms=ARMS):
+
+def over_k(model, ks=ARMS):
+    """A bandit's arms over values of k: `model` (a `models.DiminishingRigidity`) at each rate
+    of `ks`, its shape otherwise the same."""
+    if not isinstance(model, DiminishingRigidity):
+        raise ValueError(f"model must be a DiminishingRigidity, got {type(model).__name__}")
+    ks = _checks.finite_array(ks, "ks", (None,))
+    return [model.varied(k=float(k)) for k in ks]
+
+
+class Bandit(JacobianModel):
+    """What both bandits share: the arms (two or more Jacobian models for the same object and
+    grasp), the arm played, the rewards seen. It drives with the arm it plays, tells every arm
+    every move, and rewards the arm it played (`reward`) with `gain(before, after)`, the drop
+    in rho; a subclass that overrides `gain` rewards another way."""
+
+    learns = True
+
+    def __init__(self, arms):
         arms = list(arms)
-        self.models = len(arms) > 0 and all(isinstance(arm, JacobianModel) for arm in arms)
-        if self.models:
-            if len(arms) < 2:
-                raise ValueError(f"arms must be two or more models, got {len(arms)}")
-            self.arms = arms
-        else:
-            arms = np.asarray(arms, dtype=float) if all(map(_is_number, arms)) else None
-            if arms is None or len(arms) < 2 or not np.all(np.isfinite(arms)) or arms.min() < 0:
-                raise ValueError(
-                    "arms must be two or more finite k values >= 0, or two or more models"
-                )
-            self.arms = arms
+        if len(arms) < 2 or not all(isinstance(arm, JacobianModel) for arm in arms):
+            raise ValueError(
+                "arms must be two or more Jacobian models (tuning.over_k makes them from values "
+                f"of k), got {[type(arm).__name__ for arm in arms]}"
+            )
+        sizes = {(arm.n_points, arm.n_grippers) for arm in arms}
+        if len(sizes) > 1:
+            raise ValueError(f"arms must all be for one object and grasp, got sizes {sizes}")
+        self.arms = arms
         self.plays = np.zeros(len(arms), dtype=int)
         self.played = []  # the arm of each command
         self.arm = self._choose()
 
     @property
+    def n_points(self):
+        return self.arms[0].n_points
+
+    @property
+    def n_grippers(self):
+        return self.arms[0].n_grippers
+
+    @property
     def k(self):
         """The k of the arm to play (NaN for a model without one)."""
-        arm = self.arms[self.arm]
-        return float(arm.k) if self.models else float(arm)
+        return float(self.arms[self.arm].k)
 
-    def apply(self, controller):
-        """The controller takes the arm to play: its k, or the model itself."""
-        if self.models:
-            controller.model = self.arms[self.arm]
-        else:
-            controller.k = self.k
+    @property
+    def grasped(self):
+        return self.arms[self.arm].grasped
 
-    def observe(self, step, controller=None):
-        """Reward the arm just played with the drop in rho, then choose the next one. Arms
-        that are models all learn from the move, played or not."""
-        reward = step.error_before - step.error_after
+    @grasped.setter
+    def grasped(self, grasped):
+        """A re-grasp: every arm re-grasps."""
+        for arm in {id(arm): arm for arm in self.arms}.values():
+            arm.grasped = grasped
+
+    def jacobian(self, points, gripper_poses):
+        """The Jacobian of the arm being played."""
+        return self.arms[self.arm].jacobian(points, gripper_poses)
+
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
+        """Every arm learns from the move; the arm played is rewarded with rho's drop."""
+        if rho is None:
+            raise ValueError("rho: a bandit is rewarded by the drop in rho; give (before, after)")
+        before, after = (_checks.finite_number(value, "rho") for value in rho)
+        for arm in self.arms:
+            arm.observe(points_before, gripper_poses_before, twists, points_after, rho=rho)
+        self.reward(self.gain(before, after))
+
+    def gain(self, before, after):
+        """The reward of a move that took rho from `before` to `after`: the drop."""
+        return before - after
+
+    def reward(self, value):
+        """Credit the arm just played with `value`, then choose the next one to play."""
         self.plays[self.arm] += 1
         self.played.append(self.arm)
-        self._learn(self.arm, reward)
-        if self.models:
-            for model in self.arms:
-                model.observe(
-                    step.points_before, step.gripper_poses, step.twists, step.points_after
-                )
+        self._learn(self.arm, value)
         self.arm = self._choose()
 
 
-def _is_number(value):
-    return isinstance(value, (int, float, np.number)) and not isinstance(value, bool)
-
-
-class UCB1Normal(_Bandit):
+class UCB1Normal(Bandit):
     """UCB1-Normal (Auer et al. 2002, Fig. 4), for rewards that are roughly Gaussian.
 
     An arm played fewer than ceil(8 ln n) times at round n is played first; otherwise the arm
@@ -184,7 +241,8 @@ class UCB1Normal(_Bandit):
     of its squared rewards.
     """
 
-    def __init__(self, arms=ARMS):
+    def __init__(self, arms):
+        arms = list(arms)
         self.sums = np.zeros(len(arms))
         self.squares = np.zeros(len(arms))
         super().__init__(arms)
@@ -214,7 +272,7 @@ def ucb1_normal_index(sums, squares, plays, n):
     return mean + np.sqrt(16 * spread * np.log(n - 1) / plays)
 
 
-class KalmanBandit(_Bandit):
+class KalmanBandit(Bandit):
     """KF-MANB (Granmo and Berg 2010): each arm's reward a Gaussian whose mean drifts.
 
     Each arm keeps a mean and a variance. Every round all variances grow by `drift` squared
@@ -223,7 +281,8 @@ class KalmanBandit(_Bandit):
     sampling, the largest of one draw per arm from its Gaussian. Seeded by `seed`.
     """
 
-    def __init__(self, arms=ARMS, noise=0.5, drift=0.05, prior=1.0, seed=0):
+    def __init__(self, arms, noise=0.5, drift=0.05, prior=1.0, seed=0):
+        arms = list(arms)
         self.noise = _checks.positive(noise, "noise")
         self.drift = _checks.nonnegative(drift, "drift")
         self.means = np.zeros(len(arms))
@@ -239,79 +298,3 @@ class KalmanBandit(_Bandit):
 
     def _choose(self):
         return int(np.argmax(self.rng.normal(self.means, np.sqrt(self.variances))))
-
-
-TUNERS = {"fit": FittedK, "ucb1": UCB1Normal, "kalman": KalmanBandit}
-
-
-def tuner(k, seed=0):
-    """A tuner for an experiment's `k`: a number is a fixed k (None comes back); "fit",
-    "ucb1" and "kalman" are the tuners above with their defaults; "auto" is `AUTO`; a tuner
-    object is used as it is."""
-    if isinstance(k, str):
-        name = AUTO if k == "auto" else k
-        if name not in TUNERS:
-            raise ValueError(
-                f"k must be a number, a tuner or one of {[*TUNERS, 'auto']}, got {k!r}"
-            )
-        return TUNERS[name](seed=seed) if name == "kalman" else TUNERS[name]()
-    if hasattr(k, "observe"):
-        return k
-    return None
-
-
-# The better default, measured in chapter 10 (figures/ext1-k-tuning.csv, which the chapter
-# prints): of the three tuners, the Kalman bandit's largest shortfall against the best fixed
-# k over both tasks is the smallest; the fit lets rho climb back on the rope.
-AUTO = "kalman"
-
-
-def with_models(controller, model, tuning=None, seed=0):
-    """The tuner for `run`, from an experiment's `model` argument and the tuner of its `k`
-    (`tuner(k)`): `model=None` keeps `tuning` and the controller's own model, the paper's;
-    a model's spec (`models.from_spec`) becomes the controller's model, started from the
-    paper's at the controller's k; a list of specs is a `KalmanBandit` over those models
-    (seeded by `seed`), returned as the tuner."""
-    if model is None:
-        return tuning
-    if tuning is not None:
-        raise ValueError("k must be a number when a model is given (the rate the model starts at)")
-    if isinstance(model, (list, tuple)):
-        bandit = KalmanBandit([models.from_spec(m, controller.model) for m in model], seed=seed)
-        bandit.apply(controller)
-        return bandit
-    controller.model = models.from_spec(model, controller.model)
-    return None
-
-
-def run_experiment(
-    world,
-    task,
-    iterations,
-    *,
-    k,
-    model=None,
-    noise=0.0,
-    seed=0,
-    progress=None,
-    stop=None,
-    **options,
-):
-    """The experiments' main loop: a Controller for `world` (`options` are its keywords: lam,
-    beta, alpha, rotation, ...), driven as the experiment's `k` and `model` ask (`tuner`,
-    `with_models`), run for `iterations` (or until the rule `stop`, `loop.Converged`) with
-    sensor `noise`. Returns the History."""
-    tuning = tuner(k, seed)
-    controller = Controller.for_world(world, k=tuning.k if tuning else k, **options)
-    tuning = with_models(controller, model, tuning, seed)
-    return run(
-        world,
-        task,
-        controller,
-        iterations,
-        noise=noise,
-        seed=seed,
-        tuner=tuning,
-        progress=progress,
-        stop=stop,
-    )

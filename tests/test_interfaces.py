@@ -6,7 +6,7 @@ import pytest
 from helpers import chain
 
 import dimrig
-from dimrig import interfaces, models
+from dimrig import interfaces, models, tuning
 from dimrig.arm import ArmController
 from dimrig.experiments import collaborative_cloth, folding_plan
 from dimrig.interfaces import JOINTS, Controlling, JacobianModel, Task, User, World
@@ -137,6 +137,9 @@ MODELS = {
     "adaptive": lambda: models.AdaptiveJacobian(paper, learning_rate=1.0),
     "least squares": lambda: models.LeastSquaresJacobian(paper, window=1),
     "recorder": lambda: models.PredictionRecorder(paper, [models.AdaptiveJacobian(paper, 1.0)]),
+    "fitted k": lambda: tuning.FittedK(D, [[0]], 5.0, rate=1.0),
+    "ucb1": lambda: tuning.UCB1Normal(tuning.over_k(paper, [2.0, 8.0])),
+    "kalman over models": lambda: tuning.KalmanBandit([paper, models.AdaptiveJacobian(paper)]),
 }
 
 
@@ -149,15 +152,21 @@ def test_every_model_keeps_the_model_contract(make):
     pose = np.eye(4)[None]
     J = model.jacobian(rest, pose)
     assert J.shape == (3 * len(rest), 6) and np.all(np.isfinite(J))
-    # a move the model mispredicts: the far end lags behind all of it
+    # a move the models mispredict: the rope is stiffer (k = 2 /m) than they start (5 /m)
     twist = np.array([[0.0, 0.01, 0.0, 0.0, 0.0, 0.0]])
-    after = rest + np.outer(np.linspace(1.0, 0.0, len(rest)), [0.0, 0.01, 0.0])
+    after = rest + np.outer(np.exp(-2.0 * D[0]), [0.0, 0.01, 0.0])
     missed = np.linalg.norm(J @ twist.ravel() - (after - rest).ravel())
-    model.observe(rest, pose, twist, after)
+    model.observe(rest, pose, twist, after, rho=(1.0, 0.5))
     again = np.linalg.norm(model.jacobian(rest, pose) @ twist.ravel() - (after - rest).ravel())
     if isinstance(model, models.PredictionRecorder):  # drives with the paper's J, unchanged,
         assert again == pytest.approx(missed) and model.learns  # and holds a model that learns
         assert len(model.errors[0]) == 1
+    elif isinstance(model, tuning.Bandit):  # rewarded the arm it played, drives with the next
+        assert model.learns and model.plays.sum() == 1 and model.played[0] in (0, 1)
+        arm = model.arms[model.arm]
+        np.testing.assert_array_equal(model.jacobian(rest, pose), arm.jacobian(rest, pose))
+        assert model.k == arm.k or (np.isnan(model.k) and np.isnan(arm.k))
+        return
     elif model.learns:
         assert again < 0.5 * missed  # it corrected itself from what it saw
     else:

@@ -6,7 +6,8 @@ from helpers import chain
 
 import dimrig
 from dimrig import models
-from dimrig.tuning import KalmanBandit, Step, UCB1Normal
+from dimrig.experiments.control import model_from_spec, model_name
+from dimrig.tuning import KalmanBandit, UCB1Normal
 
 
 def _state(rng, P=6, G=2):
@@ -43,16 +44,16 @@ def test_a_controller_given_the_paper_s_model_steps_exactly_as_with_its_k():
     options = dict(lam=0.01, beta=10.0, alpha=0.05)
     by_k = dimrig.Controller(D, grasped, k=4.0, rotation_scale=5.0, **options)
     model = models.DiminishingRigidity(D, grasped, 4.0, rotation_scale=5.0)
-    by_model = dimrig.Controller(D, grasped, k=model, **options)
+    by_model = dimrig.Controller(D, grasped, model=model, **options)
     np.testing.assert_array_equal(
         by_model.step(points, poses, desired), by_k.step(points, poses, desired)
     )
     assert by_model.model is model and by_model.k == 4.0 and by_model.rotation_scale == 5.0
     with pytest.raises(ValueError, match="rotation_scale"):  # it would be ignored: refused
-        dimrig.Controller(D, grasped, k=model, rotation_scale=5.0, **options)
+        dimrig.Controller(D, grasped, model=model, rotation_scale=5.0, **options)
     other = models.DiminishingRigidity(D, grasped[::-1], 4.0)
     with pytest.raises(ValueError, match="grasp"):
-        dimrig.Controller(D, grasped, k=other, **options)
+        dimrig.Controller(D, grasped, model=other, **options)
     learned = models.AdaptiveJacobian(np.zeros((3 * len(D), 12)))
     with pytest.raises(ValueError, match="re-grasp"):  # a matrix start knows no grasp
         by_model.model = learned
@@ -86,7 +87,7 @@ def _prediction_error(model, world, twists):
 class _WrongSign(models.AdaptiveJacobian):
     """Broyden's update with its sign flipped: J moves away from the motion it saw."""
 
-    def observe(self, points_before, gripper_poses_before, twists, points_after):
+    def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
         self.learning_rate = -abs(self.learning_rate)
         super().observe(points_before, gripper_poses_before, twists, points_after)
 
@@ -159,13 +160,14 @@ def test_a_run_tells_the_model_every_move():
     controller.model = learning
     seen = []
     observe = learning.observe
-    learning.observe = lambda *move: (seen.append(move), observe(*move))
+    learning.observe = lambda *move, rho: (seen.append((*move, rho)), observe(*move, rho=rho))
     task = Coverage(world.rest_points + [0.0, 0.2, 0.0], covered=0.01)
     history = dimrig.run(world, task, controller, 6)
     assert len(seen) == 5  # after each move but the last, once the next state is sensed
     np.testing.assert_array_equal(seen[1][0], seen[0][3])  # one move's after, the next's before
-    for t, (before, poses, twists, _) in enumerate(seen):  # the move the History recorded
+    for t, (before, poses, twists, _, rho) in enumerate(seen):  # the move the History recorded
         np.testing.assert_array_equal(twists, history.commands[t])
+        assert rho == (history.errors[t], history.errors[t + 1])  # no noise: sensed is true
         np.testing.assert_array_equal(before, history.points[t])
         np.testing.assert_array_equal(poses, history.gripper_poses[t])
     assert not np.allclose(learning.J, start.jacobian(seen[0][0], seen[0][1]))
@@ -186,31 +188,31 @@ def test_a_bandit_over_models_drives_with_its_arm_and_teaches_every_model(bandit
     rng = np.random.default_rng(9)
     D, grasped, points, poses = _state(rng)
     paper = models.DiminishingRigidity(D, grasped, 4.0)
-    arms = [models.from_spec(spec, paper) for spec in ("adaptive", "least_squares", "rigidity")]
-    tuner = bandit(arms)
-    controller = dimrig.Controller(D, grasped, k=4.0, lam=0.01, beta=1.0, alpha=0.05)
-    tuner.apply(controller)
-    assert controller.model is arms[tuner.arm]
+    arms = [model_from_spec(spec, paper) for spec in ("adaptive", "least_squares", "rigidity")]
+    over_models = bandit(arms)
+    controller = dimrig.Controller(D, grasped, lam=0.01, beta=1.0, alpha=0.05, model=over_models)
+    played = arms[over_models.arm].jacobian(points, poses)
+    np.testing.assert_array_equal(controller.jacobian(points, poses), played)
     twists = rng.normal(0.0, 0.01, (2, 6))
     after = points + rng.normal(0.0, 0.001, points.shape)
-    tuner.observe(Step(points, poses, twists, after, 2.0, 1.5), controller)
+    over_models.observe(points, poses, twists, after, rho=(2.0, 1.5))
     assert arms[0].J is not None and len(arms[1].moves) == 1  # both learned, played or not
-    assert tuner.plays.sum() == 1
+    assert over_models.plays.sum() == 1
 
 
 def test_specs_name_the_models_and_bad_ones_say_what_is_expected():
     rng = np.random.default_rng(10)
     D, grasped, _, _ = _state(rng)
     paper = models.DiminishingRigidity(D, grasped, 4.0, rotation_scale=50.0)
-    two = models.from_spec({"kind": "rigidity", "k_rotation": 9.0}, paper)
+    two = model_from_spec({"kind": "rigidity", "k_rotation": 9.0}, paper)
     assert (two.k, two.k_rotation, two.rotation_scale) == (4.0, 9.0, 50.0)
-    adaptive = models.from_spec({"kind": "adaptive", "learning_rate": 0.3}, paper)
+    adaptive = model_from_spec({"kind": "adaptive", "learning_rate": 0.3}, paper)
     assert adaptive.learning_rate == 0.3 and adaptive.start is not paper
-    assert models.name({"kind": "least_squares", "window": 20}) == "least squares (window 20)"
+    assert model_name({"kind": "least_squares", "window": 20}) == "least squares (window 20)"
     with pytest.raises(ValueError, match="'kind'"):
-        models.from_spec("broyden", paper)
+        model_from_spec("broyden", paper)
     with pytest.raises(ValueError, match="window"):
-        models.from_spec({"kind": "adaptive", "window": 3}, paper)
+        model_from_spec({"kind": "adaptive", "window": 3}, paper)
     with pytest.raises(ValueError, match="learning_rate"):
         models.AdaptiveJacobian(paper, learning_rate=0.0)
     with pytest.raises(ValueError, match="learning_rate"):
@@ -225,8 +227,6 @@ def test_specs_name_the_models_and_bad_ones_say_what_is_expected():
         )
     with pytest.raises(ValueError, match="model"):
         dimrig.Controller(D, grasped, k=4.0, lam=0.01, beta=1.0, alpha=0.05).model = "adaptive"
-    with pytest.raises(ValueError, match="k must be a number"):
-        dimrig.tuning.with_models(None, "adaptive", tuning=KalmanBandit())
 
 
 def test_the_experiments_take_a_model_or_a_set_of_them():
@@ -240,7 +240,7 @@ def test_the_experiments_take_a_model_or_a_set_of_them():
     bandit = rope_winding(iterations=4, model=["rigidity", {"kind": "least_squares", "window": 2}])
     assert len(bandit) == 4
     with pytest.raises(ValueError, match="k must be a number"):
-        rope_winding(iterations=2, k="fit", model="adaptive")
+        rope_winding(iterations=2, k="fit")
     study = prediction_study("rope", ["rigidity", "adaptive"], iterations=5)
     assert study["names"] == ["rigidity", "adaptive"] and study["errors"].shape == (2, 4)
     assert np.all((study["errors"] > 0) & np.isfinite(study["errors"]))

@@ -3,14 +3,14 @@
 
 import numpy as np
 
-from .. import Controller, _checks, run
+from .. import _checks, run
 from ..loop import Converged
 from ..params import CLOTH_SPREADING, COLLABORATIVE
 from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
-from ..tuning import run_experiment
 from ..users import ScriptedUser
 from ..worlds import BulletCloth
+from .control import experiment_controller
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
 COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (book/notes.md)
@@ -87,11 +87,11 @@ def cloth_spreading(
     alpha * beta < 1 (chapter 6). A target is covered when
     a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
     with 1 cm). 400 iterations by default. `jitter` (metres) moves
-    where the cloth is laid, drawn from `seed`. `k` may also be a tuner or its name
-    (`dimrig.tuning`), and `model` a Jacobian model's spec or a list of them (a bandit over
-    models; `tuning.with_models`). `cloth`, a dict, goes to `BulletCloth` (its mass,
-    stiffness, and the world's dt, steps_per_command, settle_steps): `PAPER_SCALE` holds the
-    paper's 45 x 45 cloth, `cloth_spreading(**PAPER_SCALE)`.
+    where the cloth is laid, drawn from `seed`. `model` names the Jacobian model
+    (`experiments.control`: None, the paper's at rate k; "fit", "ucb1", "kalman"; a learning
+    model's spec, or a list of them for a bandit over models). `cloth`, a dict, goes to
+    `BulletCloth` (its mass, stiffness, and the world's dt, steps_per_command, settle_steps):
+    `PAPER_SCALE` holds the paper's 45 x 45 cloth, `cloth_spreading(**PAPER_SCALE)`.
     The step clamp counts a radian of gripper rotation as `radian_length` metres, by default
     the paper's Bullet unit (`scenes.BULLET_UNIT`, 0.05 m: its clamp took one norm over Bullet
     units and radians); 1.0 takes the norm over metres and radians, as printed. With
@@ -115,16 +115,17 @@ def cloth_spreading(
         **(cloth or {}),
     ) as world:
         _settle(world, settle_commands(world))
-        return run_experiment(
+        controller = experiment_controller(world, params, model, seed=seed)
+        stop = Converged() if converge else None
+        return run(
             world,
             task,
+            controller,
             iterations,
-            model=model,
             noise=noise,
             seed=seed,
             progress=progress,
-            stop=Converged() if converge else None,
-            **params.options(),
+            stop=stop,
         )
 
 
@@ -157,7 +158,7 @@ def _corners(n):
     return 0, n * (n - 1), n - 1, n * n - 1
 
 
-def collaborative_cloth(n=14, height=0.8, *, pinch=1, **controller):
+def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, **controller):
     """The set-up of Sections V.C and V.D: (world, task, controller).
 
     A 0.5 m cloth of n x n nodes held flat in the air at its four corners, and left to
@@ -168,7 +169,9 @@ def collaborative_cloth(n=14, height=0.8, *, pinch=1, **controller):
     (the paper's hand-off needs them to meet). Close the world when done (`with world:`).
 
     The controller's parameters are `params.COLLABORATIVE`, varied by `controller`
-    (correction=False, rotation=True, ...). Translation only, a departure from Section V.C
+    (correction=False, rotation=True, ...), and `model` names its Jacobian model, one that
+    learns nothing (a run with a user refuses one that learns; `experiments.control`).
+    Translation only, a departure from Section V.C
     (which used rotation, unscaled). Each gripper starts on its corner node alone
     (`pinch=1`), where its rotation columns are zero;
     after the re-grasps of `folding_plan` it holds two or four nodes, and they are not. We
@@ -199,7 +202,7 @@ def collaborative_cloth(n=14, height=0.8, *, pinch=1, **controller):
     try:
         task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])
         _settle(world, 50)
-        controller = Controller.for_world(world, params, user_grippers=2)
+        controller = experiment_controller(world, params, model, user_grippers=2)
     except Exception:
         world.close()
         raise
@@ -258,7 +261,7 @@ def collaborative_folding(
     `folding_plan`, its moves at `speed` metres an iteration and each followed by `pause`
     iterations, run through to the hand-off (`iterations` is only a bound: the user decides);
     any object with `n_grippers`, `done` and `twists(world)` can take its place. `cloth` are
-    `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch: translation only by
+    `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch, model: translation only by
     default, and its docstring says why). Returns the History; its rows have every gripper,
     the user's first.
     """
@@ -316,7 +319,8 @@ def stretching_compensation(
     `stretching_plan`. With the correction (Algorithm 1) the robot's far
     gripper gives way toward the centre instead of mirroring the pull; `correction=False`
     leaves Algorithm 1 out, and the cloth overstretches. History.stretch is the largest
-    strain. `cloth` are `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch). The
+    strain. `cloth` are `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch,
+    model). The
     whole plan takes about 200 iterations, a few seconds (`iterations` is only a bound).
     """
     user = ScriptedUser(stretching_plan(), speed=0.003)

@@ -12,10 +12,10 @@ import time
 
 import numpy as np
 
-from .. import Controller
 from ..params import CLOTH_SPREADING, ROPE_WINDING
 from ..scenes import ROPE_START
 from ..worlds import BulletCloth, BulletRope
+from .control import experiment_controller
 
 
 def _steps_per_command(world):
@@ -119,7 +119,7 @@ def finite_difference_study(which="rope", sizes=(1e-4, 1e-3, 3e-3, 1e-2, 3e-2), 
         # the experiments' J: the rope's translation only, the cloth's with its rotation columns
         # unscaled (what a twist does to the points, not what the controller should ask)
         params = ROPE_WINDING if which == "rope" else CLOTH_SPREADING.varied(rotation_scale=1.0)
-        controller = Controller.for_world(world, params.varied(alpha=0.01))
+        controller = experiment_controller(world, params.varied(alpha=0.01))
         k = params.k
 
     def random_command():

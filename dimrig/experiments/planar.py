@@ -2,11 +2,12 @@
 
 import numpy as np
 
-from .. import Controller, geodesic_distances, run
+from .. import geodesic_distances, run
 from ..params import PLANAR_WINDING
 from ..scenes import DISC, winding_targets
 from ..tasks import Coverage
 from ..worlds import PlanarRope
+from .control import experiment_controller
 
 
 def planar_winding(
@@ -18,6 +19,7 @@ def planar_winding(
     n=40,
     length=1.0,
     covered=0.015,
+    model=None,
     progress=None,
     **controller,
 ):
@@ -25,11 +27,12 @@ def planar_winding(
 
     The controller's parameters are `params.PLANAR_WINDING` (the paper's in metres;
     translation only, as the paper found rotation unhelpful for the rope), varied by
-    `controller` (k=4.0, ...). 300 iterations by default. Returns the run's History.
+    `controller` (k=4.0, ...), and `model` names its Jacobian model (`experiments.control`;
+    None, the paper's at rate k). 300 iterations by default. Returns the run's History.
     """
     world = PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
     task = Coverage(winding_targets(disc), covered=covered)
-    robot = Controller.for_world(world, PLANAR_WINDING.varied(**controller))
+    robot = experiment_controller(world, PLANAR_WINDING.varied(**controller), model, seed=seed)
     return run(world, task, robot, iterations, noise=noise, seed=seed, progress=progress)
 
 

@@ -3,7 +3,6 @@
 import numpy as np
 
 from .. import run
-from ..arm import ArmController
 from ..params import ROPE_WINDING
 from ..scenes import (
     ARM_BASE,
@@ -15,9 +14,9 @@ from ..scenes import (
     cylinder_targets,
 )
 from ..tasks import Coverage
-from ..tuning import run_experiment
 from ..worlds import BulletRope
 from ..worlds.arm import ArmRope
+from .control import experiment_controller
 
 
 def rope_winding(
@@ -42,25 +41,17 @@ def rope_winding(
     The controller's parameters are `params.ROPE_WINDING` (the paper's in metres: k 10 /m,
     translation only, steps of at most 3 mm), varied by `controller` (k=4.0, lam=..., any of
     `params.ControllerParams`). 800 iterations by default. `jitter` (metres) moves where the rope
-    is laid, drawn from `seed`, as the noise is. `k` may also be a tuner or its name ("fit",
-    "ucb1", "kalman", "auto"; `dimrig.tuning`). `model` is a Jacobian model's spec, or a
-    list of them for a bandit over models (`tuning.with_models`; None: the paper's, rate k).
+    is laid, drawn from `seed`, as the noise is. `model` names the Jacobian model
+    (`experiments.control`: None, the paper's at rate k; "fit", "ucb1", "kalman" to tune k as
+    the run goes; a learning model's spec, or a list of them for a bandit over models).
     Returns the run's History.
     """
     params = ROPE_WINDING.varied(**controller)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
     with BulletRope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
-        return run_experiment(
-            world,
-            task,
-            iterations,
-            model=model,
-            noise=noise,
-            seed=seed,
-            progress=progress,
-            **params.options(),
-        )
+        controller = experiment_controller(world, params, model, seed=seed)
+        return run(world, task, controller, iterations, noise=noise, seed=seed, progress=progress)
 
 
 def cylinder_clearance(
@@ -80,13 +71,15 @@ def cylinder_clearance(
     return outside + inside - gripper_radius
 
 
-def arm_winding(*, iterations=800, seed=0, base=None, world=None, progress=None, **controller):
+def arm_winding(
+    *, iterations=800, seed=0, base=None, world=None, model=None, progress=None, **controller
+):
     """`rope_winding` with the rope held by a KUKA iiwa standing at `base` (chapter 12;
     `scenes.ARM_BASE` by default): the same task and parameters (`params.ROPE_WINDING`, varied
-    by `controller`), commands in joint space
-    (`dimrig.arm.ArmController`). `world` may be an open ArmRope to use instead (and leave
-    open), to inspect afterwards; its arm stands where the world was built, so give `base`
-    to the ArmRope, not here."""
+    by `controller`), commands in joint space (`dimrig.arm.ArmController`), its `model` one
+    that learns nothing (`experiments.control`; None, the paper's). `world` may be an open
+    ArmRope to use instead (and leave open), to inspect afterwards; its arm stands where the
+    world was built, so give `base` to the ArmRope, not here."""
     params = ROPE_WINDING.varied(**controller)
     if world is not None and base is not None:
         raise ValueError("base must be None when world is given: build the ArmRope at the base")
@@ -98,7 +91,7 @@ def arm_winding(*, iterations=800, seed=0, base=None, world=None, progress=None,
             cylinder=cylinder, seed=seed, start=ROPE_START, base=ARM_BASE if base is None else base
         )
     try:
-        arm = ArmController.for_world(world, params)
+        arm = experiment_controller(world, params, model, seed=seed, arm=True)
         return run(world, task, arm, iterations, seed=seed, progress=progress)
     finally:
         if own:

@@ -7,19 +7,31 @@ from ..runs import Run
 from .figure_runs import FD_SEEDS, SEEDS, rope_run, spreading_run
 from .output import median_range, save
 
-TUNERS = ["fit", "ucb1", "kalman"]
+TUNERS = ["fit", "ucb1", "kalman"]  # the models that choose k (`experiments.control`)
 ROPE_KS = [4.0, 10.0, 40.0]  # Fig. 3's lowest and highest, and the paper's
 CLOTH_KS = [3.5, 7.0, 14.0, 28.0]  # around the paper's 14 /m
 
 
 def tuning_runs(quick):
-    """Rope winding and cloth spreading, each for a few fixed k and the three tuners."""
+    """Rope winding and cloth spreading, each for a few fixed k and the three tuners (each
+    started at the experiment's own k, where it starts at all)."""
     seeds = SEEDS[quick]
-    rope = {("rope", k, s): rope_run(quick, k=k, seed=s) for k in ROPE_KS + TUNERS for s in seeds}
+    rope = {
+        ("rope", k, s): rope_run(quick, seed=s, **_chosen(k))
+        for k in ROPE_KS + TUNERS
+        for s in seeds
+    }
     cloth = {
-        ("cloth", k, s): spreading_run(quick, k=k, seed=s) for k in CLOTH_KS + TUNERS for s in seeds
+        ("cloth", k, s): spreading_run(quick, seed=s, **_chosen(k))
+        for k in CLOTH_KS + TUNERS
+        for s in seeds
     }
     return rope | cloth
+
+
+def _chosen(k):
+    """The experiment's arguments for a curve: a fixed k, or the model that tunes it."""
+    return {"model": k} if isinstance(k, str) else {"k": k}
 
 
 def _label(k):

@@ -28,15 +28,11 @@ def experiment_run(name, short, **kwargs):
     return Run(f"dimrig.experiments:{name}", kwargs)
 
 
-def _k(k):
-    return k if isinstance(k, str) else float(k)  # a tuner's name, or a fixed k
-
-
 def rope_run(quick, k=10.0, noise=0.0, seed=0, **options):
     """A Run of experiments.rope_winding, the object laid within `JITTER` by the seed;
-    `options` are the experiment's other arguments (its `model`, for ext3)."""
+    `options` are the experiment's other arguments (its `model`, for ext1 and ext3)."""
     return experiment_run(
-        "rope_winding", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER, **options
+        "rope_winding", quick, k=float(k), noise=float(noise), seed=seed, jitter=JITTER, **options
     )
 
 
@@ -44,7 +40,13 @@ def spreading_run(quick, k=14.0, noise=0.0, seed=0, **options):
     """A Run of experiments.cloth_spreading, the object laid within `JITTER` by the seed;
     `options` are the experiment's other arguments (chapter 7 turns rotation off)."""
     return experiment_run(
-        "cloth_spreading", quick, k=_k(k), noise=float(noise), seed=seed, jitter=JITTER, **options
+        "cloth_spreading",
+        quick,
+        k=float(k),
+        noise=float(noise),
+        seed=seed,
+        jitter=JITTER,
+        **options,
     )
 
 

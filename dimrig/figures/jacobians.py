@@ -3,7 +3,7 @@ bandit choosing among them, on rope winding and cloth spreading."""
 
 import numpy as np
 
-from .. import models
+from ..experiments.control import model_name
 from .figure_runs import SEEDS, rope_run, spreading_run
 from .output import median_range, save
 
@@ -20,7 +20,7 @@ MODELS = {
     "rope": [PAPER, *LEARNED],
     "cloth": [PAPER, {"kind": "rigidity", "k_rotation": 28.0}, *LEARNED],
 }
-BANDIT = "bandit"  # a KF-MANB bandit over the task's models (`tuning.with_models`)
+BANDIT = "bandit"  # a KF-MANB bandit over the task's models (a list as `model`)
 
 
 def as_arm(spec):
@@ -38,7 +38,7 @@ def label(key):
         return "diminishing rigidity (the paper's)"
     if key == BANDIT:
         return "bandit over the models (KF-MANB)"
-    return models.name(key)
+    return model_name(key)
 
 
 def model_runs(quick):
