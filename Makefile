@@ -32,7 +32,7 @@ bench: $(INSTALLED)
 $(INSTALLED): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[sim,viz,book,dev,dask,site]'
+	$(PY) -m pip install --quiet -e '.[sim,viz,book,dev,dask,site,mujoco]'
 	touch $@
 
 clean:

@@ -19,6 +19,9 @@ import numpy as np
 from . import _checks
 
 JOINTS = ("joints",)  # the dofs of a world moved by joint steps (an arm), not by twists
+# An intact object's points spread over at most sqrt(3) times its natural size (the diagonal
+# of its rest shape's bounding box): past 3 times, the simulator has blown it apart.
+BLOWN_UP = 3.0
 
 
 class SimulationError(RuntimeError):
@@ -103,6 +106,27 @@ def checked_command(qdot, n_grippers, dofs):
             "must be zero (build the Controller with dofs=world.dofs)"
         )
     return qdot
+
+
+def checked_sane(points, rest_points, name):
+    """`points`, a world's sensed points, if its simulation has not blown up; otherwise raise
+    SimulationError naming the world `name`: a point is NaN, or the points spread over more
+    than `BLOWN_UP` times the object's natural size (the diagonal of `rest_points`' bounding
+    box), which no intact object can (its points stay within its geodesic diameter of each
+    other). Tears short of that are recorded, not raised: see `History.torn`."""
+    points = np.asarray(points, dtype=float)
+    natural = float(np.linalg.norm(np.ptp(rest_points, axis=0)))
+    if not np.all(np.isfinite(points)):
+        raise SimulationError(
+            f"{name} blew up (a point is NaN): lower dt, the step alpha or the stiffness"
+        )
+    spread = float(np.linalg.norm(np.ptp(points, axis=0)))
+    if spread > BLOWN_UP * natural:
+        raise SimulationError(
+            f"{name} blew up: its points spread over {spread:.3g} m, more than {BLOWN_UP} times "
+            f"its natural size ({natural:.3g} m); lower dt, the step alpha or the stiffness"
+        )
+    return points
 
 
 @runtime_checkable

@@ -8,6 +8,8 @@ the scenes without a simulator; the worlds (`dimrig.worlds`) build them.
 
 import numpy as np
 
+from . import _checks
+
 BULLET_UNIT = 0.05  # metres: the paper's lengths and parameters were in Bullet units of 5 cm
 
 # -- the rope experiment (Section V.A) --------------------------------------------------------
@@ -110,3 +112,10 @@ def winding_targets(disc=DISC, step=0.3, offset=0.008):
         y + (radius + offset) * np.sin(angles),
         np.zeros(len(angles)),
     ]
+
+
+def laid_at(where, seed, jitter):
+    """Where an object is laid: (x, y) `where` moved by a Gaussian of `jitter` metres drawn
+    from `seed`, so that seeds differ where the object starts as well as in the noise."""
+    jitter = _checks.nonnegative(jitter, "jitter")
+    return where + np.random.default_rng(seed).normal(0.0, jitter, 2)

@@ -3,7 +3,9 @@
 Each world meets `dimrig.interfaces.World`: rest_points, edges, grasped, dofs,
 sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indices),
 release(g) and close(), in a `with` block too. `RigidWorld` needs no simulator: it is the
-template a new world copies. Only this package and the visualisation import a simulator or a
+template a new world copies. The rope and the cloth run on two engines: pybullet
+(`BulletRope`, `BulletCloth`) and, with the `mujoco` extra, MuJoCo (`MujocoRope`,
+`MujocoCloth`). Only this package and the visualisation import a simulator or a
 viewer.
 """
 
@@ -38,4 +40,21 @@ from .planar import PlanarRope  # noqa: E402
 from .rigid import RigidWorld  # noqa: E402
 from .rope import BulletRope  # noqa: E402
 
-__all__ = ["BulletCloth", "BulletRope", "PlanarRope", "RigidWorld", "SimulationError"]
+# MuJoCo's worlds are the optional extra `mujoco`: imported when asked for
+OPTIONAL = {"MujocoCloth": ".mujoco_cloth", "MujocoRope": ".mujoco_rope"}
+
+__all__ = ["BulletCloth", "BulletRope", "PlanarRope", "RigidWorld", "SimulationError", *OPTIONAL]
+
+
+def __getattr__(name):
+    if name not in OPTIONAL:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        raise ImportError(
+            f"{name} needs MuJoCo, the optional extra: pip install '.[mujoco]'"
+        ) from None
+    import importlib
+
+    return getattr(importlib.import_module(OPTIONAL[name], __name__), name)

@@ -13,25 +13,15 @@ import pybullet as p
 from scipy.spatial.transform import Rotation
 
 from .. import _checks
-from ..interfaces import SimulationError, World, checked_command, checked_grasp, checked_gripper
+from ..interfaces import World, checked_command, checked_grasp, checked_gripper, checked_sane
 from ..kinematics import apply_twist
 
 ALL_DOFS = (0, 1, 2, 3, 4, 5)
-# An intact object's points spread over at most sqrt(3) times its natural size (the diagonal
-# of its rest shape's bounding box): past 3 times, the simulator has blown it apart.
-BLOWN_UP = 3.0
 
 
 def bullet_quaternion(R):
     """pybullet's (x, y, z, w) quaternion of a rotation matrix."""
     return Rotation.from_matrix(R).as_quat().tolist()
-
-
-def laid_at(where, seed, jitter):
-    """Where an object is laid: (x, y) `where` moved by a Gaussian of `jitter` metres drawn
-    from `seed`, so that seeds differ where the object starts as well as in the noise."""
-    jitter = _checks.nonnegative(jitter, "jitter")
-    return where + np.random.default_rng(seed).normal(0.0, jitter, 2)
 
 
 def pose_matrix(position, quaternion):
@@ -68,7 +58,6 @@ class BulletWorld(World):
             self._call(p.resetSimulation, p.RESET_USE_DEFORMABLE_WORLD)
         self._grippers = []  # pybullet body ids
         self._holds = {}  # gripper index -> the constraints by which it holds the object
-        self._natural_size = None  # of the rest shape, once the subclass has set it
         self.grasped = []
         self.obstacles = []  # pybullet body ids: the table first
         self._call(p.setGravity, 0.0, 0.0, -9.81)
@@ -201,23 +190,5 @@ class BulletWorld(World):
         self._check_sane()
 
     def _check_sane(self):
-        """Raise if the simulation blew up: a point is NaN, or the points spread over more
-        than `BLOWN_UP` times the object's natural size (the diagonal of its rest shape's
-        bounding box), which no intact object can (its points stay within its geodesic
-        diameter of each other). Tears short of that are recorded, not raised: see
-        `History.torn`."""
-        points = self.sense_points()
-        if self._natural_size is None:
-            self._natural_size = float(np.linalg.norm(np.ptp(self.rest_points, axis=0)))
-        if not np.all(np.isfinite(points)):
-            raise SimulationError(
-                f"{type(self).__name__} blew up (a point is NaN): lower dt, the step alpha or "
-                f"the stiffness"
-            )
-        spread = float(np.linalg.norm(np.ptp(points, axis=0)))
-        if spread > BLOWN_UP * self._natural_size:
-            raise SimulationError(
-                f"{type(self).__name__} blew up: its points spread over {spread:.3g} m, more "
-                f"than {BLOWN_UP} times its natural size ({self._natural_size:.3g} m); lower "
-                f"dt, the step alpha or the stiffness"
-            )
+        """Raise SimulationError if the simulation blew up (`interfaces.checked_sane`)."""
+        checked_sane(self.sense_points(), self.rest_points, type(self).__name__)

@@ -8,8 +8,8 @@ import numpy as np
 import pybullet as p
 
 from .. import _checks
-from ..scenes import flat_grid
-from .bullet import BulletWorld, laid_at
+from .bullet import BulletWorld
+from .layout import cloth_layout
 
 
 def _grid_obj(path, n, size):
@@ -68,10 +68,8 @@ class BulletCloth(BulletWorld):
         sdf_voxel=None,
         **options,
     ):
-        self.n = _checks.count(n, "n", minimum=2)
-        self.size = _checks.positive(size, "size")
-        height = _checks.nonnegative(height, "height")
-        corner = _checks.finite_array(corner, "corner", (2,))
+        layout = cloth_layout(n, size, grasp, table, seed, height, corner, jitter)
+        self.n, self.size, corner, height = layout.n, layout.size, layout.corner, layout.height
         mass = _checks.positive(mass, "mass")
         stiffness = _checks.positive(stiffness, "stiffness")
         damping = _checks.nonnegative(damping, "damping")
@@ -80,20 +78,13 @@ class BulletCloth(BulletWorld):
         bending = _checks.flag(bending, "bending")
         if sdf_voxel is not None:
             sdf_voxel = _checks.positive(sdf_voxel, "sdf_voxel")
-        grasp = [[0], [self.n - 1]] if grasp is None else grasp
-        grasp = _checks.grasp_sets(grasp, self.n * self.n, "grasp")
-        if table is not None:
-            table = _checks.finite_array(table, "table", (5,))
-            if np.any(table[2:] <= 0):
-                raise ValueError("table must be (x, y, half width, half depth, height) > 0")
-        corner = laid_at(corner, seed, jitter)
         super().__init__(deformable=True, **options)
         self.seed = seed
         if sdf_voxel is not None:
             # the cell of the signed-distance fields by which Bullet finds the cloth's contacts
             self._call(p.setPhysicsEngineParameter, sparseSdfVoxelSize=sdf_voxel)
 
-        self.rest_points = flat_grid(self.n, self.size, corner, height)
+        self.rest_points = layout.rest_points
         # Laid flat, the square is convex: its geodesic distances are the Euclidean ones
         # (footnote 1), as in the lab's code. Paths along the grid lines would overstate the
         # diagonals by up to sqrt(2), and so the stretch allowed off the grid's axes.
@@ -118,10 +109,10 @@ class BulletCloth(BulletWorld):
                 useFaceContact=1,
                 collisionMargin=margin,
             )
-        if table is not None:
-            x, y, half_width, half_depth, top = table
+        if layout.table is not None:
+            x, y, half_width, half_depth, top = layout.table
             self.add_box([x, y, top / 2], [half_width, half_depth, top / 2])
-        for indices in grasp:
+        for indices in layout.grasp:
             self.grasp(len(self._grippers), indices)
 
     def sense_points(self):

@@ -4,7 +4,8 @@ import numpy as np
 import pybullet as p
 
 from .. import _checks
-from .bullet import BulletWorld, laid_at
+from .bullet import BulletWorld
+from .layout import rope_layout
 
 
 class BulletRope(BulletWorld):
@@ -36,34 +37,20 @@ class BulletRope(BulletWorld):
         joint_force=50.0,
         **options,
     ):
-        self.n = _checks.count(n, "n", minimum=2)
-        self.length = _checks.positive(length, "length")
-        self.radius = _checks.positive(radius, "radius")
-        self.segment = self.length / self.n
-        if self.segment <= 2 * self.radius:
-            raise ValueError(
-                f"radius must be below half a segment ({self.segment / 2:.4f} m) "
-                f"for {n} capsules over {length} m, got {radius}"
-            )
+        layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
+        self.n, self.length, self.radius, self.segment = (
+            layout.n,
+            layout.length,
+            layout.radius,
+            layout.segment,
+        )
         mass = _checks.positive(mass, "mass")
         friction = _checks.nonnegative(friction, "friction")
         damping = _checks.nonnegative(damping, "damping")
         joint_force = _checks.positive(joint_force, "joint_force")
-        grasp = [int(i) for i in np.atleast_1d(np.asarray(grasp))]
-        if not grasp or min(grasp) < 0 or max(grasp) >= self.n:
-            raise ValueError(f"grasp must hold capsule indices in [0, {self.n}), got {grasp}")
-        start = _checks.finite_array(start, "start", (2,))
-        if cylinder is not None:
-            cylinder = _checks.finite_array(cylinder, "cylinder", (4,))
-            if np.any(cylinder[2:] <= 0):
-                raise ValueError("cylinder must be (x, y, radius, height) with radius, height > 0")
-        start = laid_at(start, seed, jitter)
         super().__init__(**options)
         self.seed = seed
-
-        x = start[0] + self.segment * (np.arange(self.n) + 0.5)
-        self.rest_points = np.c_[x, np.full(self.n, start[1]), np.full(self.n, self.radius)]
-        self.edges = np.c_[np.arange(self.n - 1), np.arange(1, self.n)]
+        self.rest_points, self.edges = layout.rest_points, layout.edges
         shape = self._call(
             p.createCollisionShape,
             p.GEOM_CAPSULE,
@@ -100,9 +87,9 @@ class BulletRope(BulletWorld):
             )
             self._call(p.changeConstraint, joint, maxForce=joint_force)
             self._call(p.setCollisionFilterPair, a, b, -1, -1, 0)
-        if cylinder is not None:
-            self.add_cylinder(*cylinder)
-        for i in grasp:
+        if layout.cylinder is not None:
+            self.add_cylinder(*layout.cylinder)
+        for i in layout.grasp:
             self.grasp(len(self._grippers), [i])
 
     def sense_points(self):
