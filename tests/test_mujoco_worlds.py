@@ -121,3 +121,19 @@ def test_the_same_commands_give_the_same_points():
             return cloth.sense_points()
 
     np.testing.assert_array_equal(run(), run())
+
+
+def test_an_experiment_runs_its_controller_unchanged_on_either_engine():
+    """The rope lies where it lies on both engines, so the first state, the first rho and the
+    first command are the same; from then on each engine's physics takes over."""
+    from dimrig.experiments import cloth_spreading, rope_winding
+
+    bullet, mujoco = (rope_winding(iterations=4, engine=e) for e in ("bullet", "mujoco"))
+    np.testing.assert_allclose(mujoco.points[0], bullet.points[0], atol=1e-9)
+    assert mujoco.errors[0] == pytest.approx(bullet.errors[0])
+    np.testing.assert_allclose(mujoco.commands[0], bullet.commands[0], atol=1e-12)
+    assert not np.allclose(mujoco.points[-1], bullet.points[-1])  # two engines, two ropes
+    cloth = cloth_spreading(iterations=3, engine="mujoco", n=6)
+    assert np.all(np.isfinite(cloth.errors)) and cloth.coverage[0] > 0
+    with pytest.raises(ValueError, match="engine"):
+        rope_winding(iterations=2, engine="flex")

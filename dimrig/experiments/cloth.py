@@ -9,7 +9,7 @@ from ..params import CLOTH_SPREADING, COLLABORATIVE
 from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
 from ..users import ScriptedUser
-from ..worlds import BulletCloth
+from ..worlds import BulletCloth, engine_world
 from .control import experiment_controller
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
@@ -61,6 +61,7 @@ def cloth_spreading(
     converge=False,
     model=None,
     cloth=None,
+    engine="bullet",
     progress=None,
     **controller,
 ):
@@ -92,6 +93,9 @@ def cloth_spreading(
     model's spec, or a list of them for a bandit over models). `cloth`, a dict, goes to
     `BulletCloth` (its mass, stiffness, and the world's dt, steps_per_command, settle_steps):
     `PAPER_SCALE` holds the paper's 45 x 45 cloth, `cloth_spreading(**PAPER_SCALE)`.
+    `engine` is the simulator: "bullet" (`worlds.BulletCloth`) or "mujoco"
+    (`worlds.MujocoCloth`, whose options `cloth` then gives); the controller, the task and
+    the loop are the same.
     The step clamp counts a radian of gripper rotation as `radian_length` metres, by default
     the paper's Bullet unit (`scenes.BULLET_UNIT`, 0.05 m: its clamp took one norm over Bullet
     units and radians); 1.0 takes the norm over metres and radians, as printed. With
@@ -103,7 +107,7 @@ def cloth_spreading(
     task = Coverage(table_targets(), covered=covered)
     grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
     corner = (-CLOTH_SIZE / 2, -0.6)
-    with BulletCloth(
+    with engine_world(engine, "cloth")(
         n=n,
         size=CLOTH_SIZE,
         grasp=grasp,

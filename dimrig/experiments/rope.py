@@ -14,7 +14,7 @@ from ..scenes import (
     cylinder_targets,
 )
 from ..tasks import Coverage
-from ..worlds import BulletRope
+from ..worlds import engine_world
 from ..worlds.arm import ArmRope
 from .control import experiment_controller
 
@@ -29,6 +29,7 @@ def rope_winding(
     covered=0.01,
     jitter=0.0,
     model=None,
+    engine="bullet",
     progress=None,
     **controller,
 ):
@@ -44,12 +45,15 @@ def rope_winding(
     is laid, drawn from `seed`, as the noise is. `model` names the Jacobian model
     (`experiments.control`: None, the paper's at rate k; "fit", "ucb1", "kalman" to tune k as
     the run goes; a learning model's spec, or a list of them for a bandit over models).
-    Returns the run's History.
+    `engine` is the simulator: "bullet" (`worlds.BulletRope`, the paper's) or "mujoco"
+    (`worlds.MujocoRope`); the controller, the task and the loop are the same. Returns the
+    run's History.
     """
     params = ROPE_WINDING.varied(**controller)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
-    with BulletRope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
+    rope = engine_world(engine, "rope")
+    with rope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
         controller = experiment_controller(world, params, model, seed=seed)
         return run(world, task, controller, iterations, noise=noise, seed=seed, progress=progress)
 

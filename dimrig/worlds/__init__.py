@@ -42,8 +42,35 @@ from .rope import BulletRope  # noqa: E402
 
 # MuJoCo's worlds are the optional extra `mujoco`: imported when asked for
 OPTIONAL = {"MujocoCloth": ".mujoco_cloth", "MujocoRope": ".mujoco_rope"}
+# The worlds of each engine by what they hold: the experiments' `engine`
+ENGINES = {
+    "bullet": {"rope": "BulletRope", "cloth": "BulletCloth"},
+    "mujoco": {"rope": "MujocoRope", "cloth": "MujocoCloth"},
+}
 
-__all__ = ["BulletCloth", "BulletRope", "PlanarRope", "RigidWorld", "SimulationError", *OPTIONAL]
+__all__ = [
+    "BulletCloth",
+    "BulletRope",
+    "PlanarRope",
+    "RigidWorld",
+    "SimulationError",
+    "engine_world",
+    *OPTIONAL,
+]
+
+
+def engine_world(engine, kind):
+    """The world class of `engine` ("bullet" or "mujoco") for `kind` ("rope" or "cloth"):
+    the two engines' rope and cloth take the same arguments for the same scene.
+
+    >>> engine_world("bullet", "rope").__name__
+    'BulletRope'
+    """
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {list(ENGINES)}, got {engine!r}")
+    if kind not in ENGINES[engine]:
+        raise ValueError(f"kind must be one of {list(ENGINES[engine])}, got {kind!r}")
+    return getattr(sys.modules[__name__], ENGINES[engine][kind])  # MuJoCo's: imported now
 
 
 def __getattr__(name):
