@@ -137,3 +137,24 @@ def test_an_experiment_runs_its_controller_unchanged_on_either_engine():
     assert np.all(np.isfinite(cloth.errors)) and cloth.coverage[0] > 0
     with pytest.raises(ValueError, match="engine"):
         rope_winding(iterations=2, engine="flex")
+
+
+def test_the_follow_rate_of_a_rigid_object_is_zero_and_of_a_rope_is_not():
+    from dimrig.experiments.engines import follow_rate
+    from dimrig.worlds import RigidWorld
+    from tests.helpers import chain
+
+    with RigidWorld(chain(6, 0.5), np.eye(4)) as rigid:
+        k, strain = follow_rate(rigid, [0.0, 0.01, 0.0, 0.0, 0.0, 0.0], 5)
+    assert k == pytest.approx(0.0, abs=1e-3) and strain == pytest.approx(0.0, abs=1e-9)
+    with MujocoRope(n=20, length=0.5) as rope:
+        k, _ = follow_rate(rope, [0.0, 0.003, 0.0, 0.0, 0.0, 0.0], 10)
+    assert k > 1.0  # the far end lags: friction on the floor
+
+
+def test_the_cloth_probe_sees_softer_edges_stretch_more():
+    from dimrig.experiments.engines import cloth_probe
+
+    stiff, soft = (cloth_probe("mujoco", n=6, edge_timeconst=t) for t in (0.006, 0.04))
+    assert soft["hang_strain"] > 2 * stiff["hang_strain"] > 0
+    assert soft["hang_drop"] > stiff["hang_drop"]

@@ -12,7 +12,11 @@ class MujocoCloth(MujocoWorld):
     """A square cloth of n x n nodes, `size` metres wide, as a MuJoCo flex (`flexcomp` grid):
     each node a point mass, the grid's edges held near their rest lengths by soft equality
     constraints whose time constant `edge_timeconst` (seconds) sets how far they give (MuJoCo's
-    solref; larger is softer), with `damping` along them.
+    solref; larger is softer). Every velocity decays at the rate `damping` (per second). The
+    defaults make it behave as `BulletCloth`'s defaults do under `experiments.engines
+    .cloth_probe` (how far it stretches hanging, how fast it falls, how a drag on a table
+    spreads): MuJoCo's friction of 0.2 against the table and floor does what Bullet's 0.5
+    does; the measured differences that remain are in chapter 14 and `figures/README.md`.
 
     The arguments that `BulletCloth` shares mean what they mean there: laid flat at `height`,
     node 0 at `corner` (x, y) moved by a seeded Gaussian `jitter`, nodes row by row along +x
@@ -40,9 +44,9 @@ class MujocoCloth(MujocoWorld):
         corner=(0.0, 0.0),
         jitter=0.0,
         mass=0.2,
-        friction=0.5,
-        edge_timeconst=0.02,
-        damping=0.0,
+        friction=0.2,
+        edge_timeconst=0.014,
+        damping=20.0,
         margin=0.005,
         dt=0.002,
         steps_per_command=8,
@@ -54,10 +58,14 @@ class MujocoCloth(MujocoWorld):
         mass = _checks.positive(mass, "mass")
         friction = _checks.nonnegative(friction, "friction")
         edge_timeconst = _checks.positive(edge_timeconst, "edge_timeconst")
-        damping = _checks.nonnegative(damping, "damping")
         margin = _checks.positive(margin, "margin")
         super().__init__(
-            dt=dt, steps_per_command=steps_per_command, settle_steps=settle_steps, **options
+            dt=dt,
+            steps_per_command=steps_per_command,
+            settle_steps=settle_steps,
+            damping=damping,
+            floor_friction=friction,
+            **options,
         )
         self.seed = seed
         self.rest_points = layout.rest_points
@@ -74,7 +82,7 @@ class MujocoCloth(MujocoWorld):
             f'<flexcomp name="cloth" type="grid" dim="2" count="{self.n} {self.n} 1" '
             f'spacing="{spacing} {spacing} {spacing}" pos="{centre[0]} {centre[1]} {centre[2]}" '
             f'radius="{margin}" mass="{mass}" rgba="0.3 0.5 0.9 1">'
-            f'<edge equality="true" solref="{edge_timeconst} 1" damping="{damping}"/>'
+            f'<edge equality="true" solref="{edge_timeconst} 1"/>'
             f'<contact condim="3" friction="{friction} 0.005 0.0001" selfcollide="none"/>'
             "</flexcomp>"
         )

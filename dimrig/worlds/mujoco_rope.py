@@ -7,16 +7,21 @@ from .. import _checks
 from .layout import rope_layout
 from .mujoco_world import MujocoWorld
 
+# Bullet damps its rope's capsules by 0.5: v <- v (1 - 0.5)^dt, a decay at the rate ln 2 a second
+BULLET_ROPE_DAMPING = float(np.log(2.0))
+
 
 class MujocoRope(MujocoWorld):
-    """The paper's rope as MuJoCo builds a chain: `n` capsules of radius `radius`, `length`
-    metres long end to end, each joined to the next by a ball joint at their common end (with
-    `damping`, N m s per radian), lying on the floor along +x from `start` (x, y), moved by a
-    seeded Gaussian `jitter` (metres) if asked. `grasp` holds the capsule indices held, one
-    gripper each, by weld equalities; `cylinder` is an optional (x, y, radius, height)
-    obstacle. The arguments that `BulletRope` shares mean what they mean there; its joints
-    are springy constraints, these are exact. MuJoCo's implicitfast integrator at 1/240 s,
-    4 steps moving the grippers and 6 settling, as in Bullet.
+    """The paper's rope as MuJoCo builds a chain: `n` capsules of radius `radius`, `length` metres
+    long end to end, each joined to the next by a ball joint at their common end, lying on
+    the floor along +x from `start` (x, y), moved by a seeded Gaussian `jitter` (metres) if
+    asked. `grasp` holds the capsule indices held, one gripper each, by weld equalities;
+    `cylinder` is an optional (x, y, radius, height) obstacle. Every velocity decays at the
+    rate `damping` (per second): ln 2, as Bullet's linear and angular damping of 0.5 halve
+    its rope's capsules' velocities every second. The arguments that `BulletRope` shares
+    mean what they mean there; its joints are springy constraints, these are exact. MuJoCo's
+    implicitfast integrator at 1/240 s, 4 steps moving the grippers and 6 settling, as in
+    Bullet.
 
     >>> with MujocoRope(n=10, length=0.25) as rope:
     ...     rope.sense_points().shape, rope.gripper_poses().shape
@@ -38,7 +43,8 @@ class MujocoRope(MujocoWorld):
         jitter=0.0,
         mass=0.01,
         friction=0.5,
-        damping=0.001,
+        damping=BULLET_ROPE_DAMPING,
+        joint_damping=1e-4,
         dt=1.0 / 240.0,
         steps_per_command=4,
         settle_steps=6,
@@ -53,9 +59,13 @@ class MujocoRope(MujocoWorld):
         )
         mass = _checks.positive(mass, "mass")
         friction = _checks.nonnegative(friction, "friction")
-        damping = _checks.nonnegative(damping, "damping")
+        joint_damping = _checks.nonnegative(joint_damping, "joint_damping")
         super().__init__(
-            dt=dt, steps_per_command=steps_per_command, settle_steps=settle_steps, **options
+            dt=dt,
+            steps_per_command=steps_per_command,
+            settle_steps=settle_steps,
+            damping=damping,
+            **options,
         )
         self.seed = seed
         self.rest_points, self.edges = layout.rest_points, layout.edges
@@ -71,7 +81,7 @@ class MujocoRope(MujocoWorld):
         for i in range(1, self.n):
             chain += (
                 f'<body name="link{i}" pos="{self.segment} 0 0"><joint type="ball" '
-                f'pos="{-self.segment / 2} 0 0" damping="{damping}"/>{capsule}'
+                f'pos="{-self.segment / 2} 0 0" damping="{joint_damping}"/>{capsule}'
             )
         chain += "</body>" * self.n
         self._build(chain, "link0", len(layout.grasp), integrator="implicitfast")

@@ -51,8 +51,20 @@ class MujocoWorld(World):
     dofs = ALL_DOFS
     hold_kind = "weld"
 
-    def __init__(self, *, dt, steps_per_command, settle_steps, gripper_radius=0.005, hold_slots=16):
+    def __init__(
+        self,
+        *,
+        dt,
+        steps_per_command,
+        settle_steps,
+        damping,
+        floor_friction=0.5,
+        gripper_radius=0.005,
+        hold_slots=16,
+    ):
         self.dt = _checks.positive(dt, "dt")
+        self.damping = _checks.nonnegative(damping, "damping")
+        self._kept = np.exp(-self.damping * self.dt)  # of every velocity, each step
         self.steps_per_command = _checks.count(steps_per_command, "steps_per_command")
         self.settle_steps = int(_checks.nonnegative(settle_steps, "settle_steps"))
         self.gripper_radius = _checks.positive(gripper_radius, "gripper_radius")
@@ -60,7 +72,7 @@ class MujocoWorld(World):
         self.model = self.data = None
         self.grasped = []
         self._obstacles = []  # MJCF of the static obstacles: the floor first
-        self.add_plane()
+        self.add_plane(_checks.nonnegative(floor_friction, "floor_friction"))
 
     # -- building --------------------------------------------------------------------------
 
@@ -218,9 +230,9 @@ class MujocoWorld(World):
                 target = apply_twist(pose, twist * step / self.steps_per_command)
                 data.mocap_pos[g] = target[:3, 3]
                 data.mocap_quat[g] = Rotation.from_matrix(target[:3, :3]).as_quat(scalar_first=True)
-            mujoco.mj_step(model, data)
+            self._step(model, data)
         for _ in range(self.settle_steps):
-            mujoco.mj_step(model, data)
+            self._step(model, data)
         if _resets(data) > resets:
             # MuJoCo resets a simulation whose state blew up: what it hands back is not a state
             raise SimulationError(
@@ -228,6 +240,12 @@ class MujocoWorld(World):
                 "velocity or acceleration): lower dt, the step alpha or the stiffness"
             )
         checked_sane(self._sense(), self.rest_points, type(self).__name__)
+
+    def _step(self, model, data):
+        """One MuJoCo step, then the damping: every velocity v decays as dv/dt = -damping v,
+        as Bullet damps its bodies (MuJoCo damps joints, and a flex's vertices have none)."""
+        mujoco.mj_step(model, data)
+        data.qvel *= self._kept
 
     # -- what a subclass gives -------------------------------------------------------------------
 
