@@ -2,16 +2,16 @@
 
 Each figure of the paper is listed here with its caption, the runs it needs and how it is
 drawn from them; each group's runs and drawing are in its module (planar: Fig. 1; rope:
-Figs. 2-4; cloth: Figs. 5 and 7, with cloth_clamp, the clamp's units, and cloth_stops, why the
-45 x 45 cloth stops short; users: Figs. 6 and 8; beyond: ext1 and ext2; jacobians: ext3),
-the command line in `cli`. Runs are `dimrig.runs.Run`s: cached by a hash of everything that
-determines them, computed on a process pool (or Dask) with a progress bar, so that an
-interrupted `make figures` resumes where it stopped and a second one only redraws. Curves
-are over several seeds (`figure_runs.SEEDS`): the sensor noise differs by seed, and so does
-where the object is first laid (`figure_runs.JITTER`, a few millimetres), so that noise-free
-runs vary too. Every number the index states is computed from the runs it describes (medians
-over seeds, with their range), so that no sentence outlives its data. A chapter shows a
-figure through `in_chapters.figure_for_chapter`.
+Figs. 2-4; cloth: Figs. 5 and 7, with cloth_clamp, the clamp's units, and cloth_stops, why
+the 45 x 45 cloth stops short; users: Figs. 6 and 8; beyond: ext1 and ext2; jacobians: ext3;
+engines: ext4), the command line in `cli`. Runs are `dimrig.runs.Run`s: cached by a hash of
+everything that determines them, computed on a process pool (or Dask) with a progress bar,
+so that an interrupted `make figures` resumes where it stopped and a second one only
+redraws. Curves are over several seeds (`figure_runs.SEEDS`): the sensor noise differs by
+seed, and so does where the object is first laid (`figure_runs.JITTER`, a few millimetres),
+so that noise-free runs vary too. Every number the index states is computed from the runs it
+describes (medians over seeds, with their range), so that no sentence outlives its data. A
+chapter shows a figure through `in_chapters.figure_for_chapter`.
 """
 
 from dataclasses import dataclass
@@ -29,6 +29,7 @@ from .cloth import (
 )
 from .cloth_clamp import clamp_paper_runs, clamp_runs, draw_clamp, draw_clamp_paper
 from .cloth_stops import draw_lambda_paper, lambda_paper_runs
+from .engines import draw_ext4, engine_runs
 from .figure_runs import FD_SEEDS, JITTER, SEEDS
 from .jacobians import draw_ext3, model_runs
 from .planar import draw_fig1, fig1_runs
@@ -180,6 +181,15 @@ FIGURES = [
         "dimrig.models with experiments.rope_winding and cloth_spreading (chapter 13)",
         model_runs,
         draw_ext3,
+    ),
+    Figure(
+        "ext4",
+        "(not in the paper) A second black box: Figs. 2 and 5, and Fig. 7 at 20 mm, on pybullet "
+        "and on MuJoCo",
+        "experiments.rope_winding and cloth_spreading(engine=...), experiments.engines "
+        "(chapter 14)",
+        engine_runs,
+        draw_ext4,
     ),
 ]
 
