@@ -339,10 +339,13 @@ def for_chapter(runs, progress, short_iterations):
     """The results of `runs` (the figures' own Runs) as a chapter needs them. When a person
     reads, from the cache that `make figures` and `make site` fill (`.cache/runs` in the
     project), the missing ones computed on a process pool, one job per core, with a progress
-    bar. In the tests, each run shortened to `short_iterations` and computed here, uncached."""
+    bar. In the tests, each run shortened to `short_iterations` and computed here, uncached
+    (`short_iterations` None: runs without a length, computed as they are)."""
     from .notebook import test_mode
 
     if test_mode():
+        if short_iterations is None:
+            return compute(runs)
         short = [Run(run.function, {**run.kwargs, "iterations": short_iterations}) for run in runs]
         return compute(short)
     with make_executor("process", min(len(runs), os.cpu_count() or 1)) as executor:

@@ -236,6 +236,17 @@ CHECKS = [
             (lambda Jo, Ja: Jo @ Ja * 2, "not the product"),
         ],
     ),
+    (
+        exercises.check_hold_offset,
+        S.hold_offset,
+        [
+            (lambda T, p: T[:3, :3] @ (p - T[:3, 3]), "by R^T"),
+            (lambda T, p: p - T[:3, 3], "world's frame"),
+            (lambda T, p: T[:3, :3].T @ p - T[:3, 3], "subtract the gripper's position first"),
+            (lambda T, p: T[:3, :3].T @ (T[:3, 3] - p), "sign is flipped"),
+            (lambda T, p: np.zeros(3), "not the point in the gripper's frame"),
+        ],
+    ),
 ]
 
 

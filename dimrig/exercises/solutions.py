@@ -82,6 +82,10 @@ def finite_difference_column(after_nudge, after_still, h):
     return ((after_nudge - after_still) / h).ravel()
 
 
+def hold_offset(gripper_pose, point):
+    return gripper_pose[:3, :3].T @ (np.asarray(point) - gripper_pose[:3, 3])
+
+
 def chained_jacobian(J_object, J_arm):
     return J_object @ J_arm
 
