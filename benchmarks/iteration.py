@@ -24,8 +24,8 @@ from dimrig.experiments.cloth import (
     CLOTH_SIZE,
     COVERED,
     PAPER_SCALE,
-    _settle,
     corner_patch,
+    settle,
     settle_commands,
 )
 from dimrig.params import CLOTH_SPREADING, ROPE_WINDING
@@ -82,7 +82,7 @@ def cloth(n, covered=COVERED, cloth=None):
         height=TABLE_TOP + 0.03,
         **(cloth or {}),
     )
-    _settle(world, settle_commands(world))
+    settle(world, settle_commands(world))
     controller = Controller.for_world(world, CLOTH_SPREADING)
     return world, Coverage(table_targets(), covered=covered), controller
 

@@ -80,6 +80,8 @@ class Controller(Controlling):
         )
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
         if model is not None:
+            if k is not None:
+                _checks.nonnegative(k, "k")  # unused beside a model, but not wrong
             if self.rotation_scale != 1.0 or self.lever != "grasp":
                 raise ValueError(
                     "rotation_scale and lever shape the paper's Jacobian, built from k; a model "
@@ -143,11 +145,11 @@ class Controller(Controlling):
                 f"model must be for {len(self.D)} points and {self.n_grippers} grippers, got "
                 f"one for {model.n_points} and {model.n_grippers}"
             )
-        if isinstance(model, DiminishingRigidity) and (
-            model.D.shape != self.D.shape
-            or not all(map(np.array_equal, model.grasped, self._grasped))
-        ):
-            raise ValueError("model must have the controller's D and grasp (its J is trusted)")
+        if isinstance(model, DiminishingRigidity) and model.D.shape != self.D.shape:
+            raise ValueError("model must have the controller's D (its J is trusted)")
+        grasp = _grasp_of(model)
+        if grasp is not None and not all(map(np.array_equal, grasp, self._grasped)):
+            raise ValueError(f"model must hold the controller's grasp, got {_listed(grasp)}")
         self._model = model
         # The paper's model is ours, checked at construction: asked unchecked, every step.
         self._trusted = isinstance(model, DiminishingRigidity)
@@ -241,3 +243,16 @@ class Controller(Controlling):
             pair = _checks.finite_array(pair, f"closest[{g}]", (2, 3))
             checked.append((pair[0], pair[1]))
         return checked
+
+
+def _grasp_of(model):
+    """A model's grasp, or None for one that knows none (a learned J started from a matrix,
+    whose `grasped` raises ValueError, as `interfaces.JacobianModel` allows)."""
+    try:
+        return model.grasped
+    except ValueError:
+        return None
+
+
+def _listed(grasp):
+    return [np.asarray(held).tolist() for held in grasp]

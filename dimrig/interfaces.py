@@ -19,6 +19,7 @@ import numpy as np
 from . import _checks
 
 JOINTS = ("joints",)  # the dofs of a world moved by joint steps (an arm), not by twists
+ALL_DOFS = (0, 1, 2, 3, 4, 5)  # the dofs of a world whose grippers move freely, every twist
 # An intact object's points spread over at most sqrt(3) times its natural size (the diagonal
 # of its rest shape's bounding box): past 3 times, the simulator has blown it apart.
 BLOWN_UP = 3.0

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from .executors import SerialExecutor, make_executor
 
-PACKAGES = ("numpy", "scipy", "pybullet", "pymunk")
+PACKAGES = ("numpy", "scipy", "pybullet", "pymunk", "mujoco")
 PACKAGE = Path(__file__).resolve().parent  # dimrig
 
 

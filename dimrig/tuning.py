@@ -159,6 +159,8 @@ def over_k(model, ks=ARMS):
     if not isinstance(model, DiminishingRigidity):
         raise ValueError(f"model must be a DiminishingRigidity, got {type(model).__name__}")
     ks = _checks.finite_array(ks, "ks", (None,))
+    if np.any(ks < 0):
+        raise ValueError(f"ks must be rates >= 0 (per metre), got {ks.tolist()}")
     return [model.varied(k=float(k)) for k in ks]
 
 
@@ -181,6 +183,7 @@ class Bandit(JacobianModel):
         if len(sizes) > 1:
             raise ValueError(f"arms must all be for one object and grasp, got sizes {sizes}")
         self.arms = arms
+        self._distinct = list({id(arm): arm for arm in arms}.values())  # an arm listed twice
         self.plays = np.zeros(len(arms), dtype=int)
         self.played = []  # the arm of each command
         self.arm = self._choose()
@@ -205,7 +208,7 @@ class Bandit(JacobianModel):
     @grasped.setter
     def grasped(self, grasped):
         """A re-grasp: every arm re-grasps."""
-        for arm in {id(arm): arm for arm in self.arms}.values():
+        for arm in self._distinct:
             arm.grasped = grasped
 
     def jacobian(self, points, gripper_poses):
@@ -214,10 +217,13 @@ class Bandit(JacobianModel):
 
     def observe(self, points_before, gripper_poses_before, twists, points_after, rho=None):
         """Every arm learns from the move; the arm played is rewarded with rho's drop."""
-        if rho is None:
-            raise ValueError("rho: a bandit is rewarded by the drop in rho; give (before, after)")
+        if rho is None or np.shape(rho) != (2,):
+            raise ValueError(
+                f"rho must be (before, after), the sensed rho around the move: a bandit is "
+                f"rewarded by its drop; got {rho!r}"
+            )
         before, after = (_checks.finite_number(value, "rho") for value in rho)
-        for arm in self.arms:
+        for arm in self._distinct:  # each learns once, however often it is listed
             arm.observe(points_before, gripper_poses_before, twists, points_after, rho=rho)
         self.reward(self.gain(before, after))
 

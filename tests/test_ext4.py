@@ -3,6 +3,7 @@
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from dimrig.figures.engines import ENGINES, NOISE, PANELS, claims, draw_ext4
 
@@ -28,6 +29,7 @@ def test_the_verdicts_say_on_which_engine_each_claim_holds():
 
 
 def test_ext4_draws_both_engines_from_their_runs(tmp_path, monkeypatch):
+    pytest.importorskip("mujoco")  # the optional extra, which `make` installs
     from dimrig.experiments import cloth_spreading, rope_winding
     from dimrig.experiments.engines import cloth_probe, rope_probe
     from dimrig.figures import engines

@@ -14,15 +14,22 @@ from dimrig.params import ROPE_WINDING
 from dimrig.scenes import CYLINDER
 from dimrig.tasks import Coverage, Matching, Symmetry
 from dimrig.users import ScriptedUser, WidgetUser
-from dimrig.worlds import BulletCloth, BulletRope, MujocoCloth, MujocoRope, PlanarRope, RigidWorld
+from dimrig.worlds import BulletCloth, BulletRope, PlanarRope, RigidWorld
 from dimrig.worlds.arm import ArmRope
+
+
+def _mujoco(name):
+    pytest.importorskip("mujoco")
+    return getattr(dimrig.worlds, name)
+
 
 WORLDS = {
     "planar rope": lambda: PlanarRope(n=10, length=0.5, obstacles=[(0.2, 0.2, 0.05)]),
     "bullet rope": lambda: BulletRope(n=10, length=0.25, cylinder=CYLINDER),
     "bullet cloth": lambda: BulletCloth(n=5, size=0.2),
-    "mujoco rope": lambda: MujocoRope(n=10, length=0.25, cylinder=CYLINDER),
-    "mujoco cloth": lambda: MujocoCloth(n=5, size=0.2, table=(0.1, 0.1, 0.2, 0.2, 0.1)),
+    # the optional extra `mujoco`, which `make` installs: skipped without it
+    "mujoco rope": lambda: _mujoco("MujocoRope")(n=10, length=0.25, cylinder=CYLINDER),
+    "mujoco cloth": lambda: _mujoco("MujocoCloth")(n=5, size=0.2, table=(0.1, 0.1, 0.2, 0.2, 0.1)),
     "arm rope": lambda: ArmRope(n=10, length=0.25, start=(0.3, 0.0)),
     "rigid": lambda: RigidWorld(chain(4, 0.3), np.eye(4), obstacles=[((0.0, 0.5, 0.0), 0.1)]),
 }

@@ -4,6 +4,8 @@ and blow-ups, by behaviour. The contract every world keeps is in test_interfaces
 import numpy as np
 import pytest
 
+pytest.importorskip("mujoco")  # the optional extra, which `make` installs
+
 from dimrig.interfaces import SimulationError
 from dimrig.kinematics import apply_twist
 from dimrig.worlds import MujocoCloth, MujocoRope
@@ -74,6 +76,12 @@ def test_closest_points_come_from_the_distance_query_and_push_out_of_an_obstacle
         p_gripper, p_obstacle = cloth.closest(0)
         assert np.linalg.norm(p_gripper - p_obstacle) == pytest.approx(1e-9)
         assert (p_gripper - p_obstacle)[2] > 0  # the way out of the table is up
+        up = _still(cloth)
+        up[0, 2] = 150.0  # far above everything: no obstacle within reach, as in Bullet
+        cloth.move_grippers(up)
+        assert cloth.closest(0) is None
+        with pytest.raises(RuntimeError, match="built with its model"):
+            cloth.add_box([0, 0, 1], [0.1, 0.1, 0.1])
 
 
 def test_bad_input_is_refused_with_the_argument_named():
@@ -104,11 +112,13 @@ def test_a_blow_up_raises_instead_of_returning_a_state():
         fling = _still(rope)
         fling[0, 0] = 5.0  # 5 m in one command: the held capsule tears at the rope
         with pytest.raises(SimulationError, match="MujocoRope blew up"):
-            rope.move_grippers(fling)
+            with pytest.warns(RuntimeWarning, match="MuJoCo: Nan, Inf or huge value"):
+                rope.move_grippers(fling)
     with MujocoCloth(n=4) as cloth:
         cloth.data.qvel[:] = 1e30  # what a diverging solver does: MuJoCo resets, we raise
         with pytest.raises(SimulationError, match="blew up"):
-            cloth.move_grippers(_still(cloth))
+            with pytest.warns(RuntimeWarning, match="MuJoCo"):
+                cloth.move_grippers(_still(cloth))
 
 
 def test_the_same_commands_give_the_same_points():

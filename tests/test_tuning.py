@@ -146,6 +146,10 @@ def test_a_bandit_is_rewarded_by_the_drop_in_rho_it_is_told():
     assert bandit.sums[first] == 0.5 and bandit.squares[first] == 0.25  # before - after
     with pytest.raises(ValueError, match="rho"):
         bandit.observe(rest, np.eye(4)[None], np.zeros((1, 6)), rest)
+    with pytest.raises(ValueError, match="rho"):
+        bandit.observe(rest, np.eye(4)[None], np.zeros((1, 6)), rest, rho=(1.0, 0.5, 0.2))
+    with pytest.raises(ValueError, match="ks"):
+        _arms([4.0, -1.0])
 
 
 def test_the_spec_names_and_bad_input():

@@ -118,7 +118,7 @@ def cloth_spreading(
         jitter=jitter,
         **(cloth or {}),
     ) as world:
-        _settle(world, settle_commands(world))
+        settle(world, settle_commands(world))
         controller = experiment_controller(world, params, model, seed=seed)
         stop = Converged() if converge else None
         return run(
@@ -139,7 +139,7 @@ def settle_commands(world):
     return max(1, round(SETTLE_SECONDS / command))
 
 
-def _settle(world, commands):
+def settle(world, commands):
     """Let the object come to rest with the grippers still."""
     still = np.zeros((len(world.grasped), 6))
     for _ in range(commands):
@@ -205,7 +205,7 @@ def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, **controller):
     )
     try:
         task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])
-        _settle(world, 50)
+        settle(world, 50)
         controller = experiment_controller(world, params, model, user_grippers=2)
     except Exception:
         world.close()

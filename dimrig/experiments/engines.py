@@ -10,6 +10,7 @@ from ..scenes import ROPE_START
 from ..stretching import StretchLimits
 from ..tuning import FittedK
 from ..worlds import engine_world
+from .cloth import settle
 
 
 def _moves(world, twist, commands):
@@ -20,12 +21,6 @@ def _moves(world, twist, commands):
     for _ in range(commands):
         world.move_grippers(qdot)
     return before, poses, qdot * commands, world.sense_points()
-
-
-def _settle(world, commands):
-    still = np.zeros((len(world.grasped), 6))
-    for _ in range(commands):
-        world.move_grippers(still)
 
 
 def follow_rate(world, twist, commands):
@@ -46,7 +41,7 @@ def rope_probe(engine, seed=0, **rope):
     steps (how far along the rope friction lets a pull reach); `drag_strain`, the largest
     strain of that drag. `rope` are the world's options."""
     with engine_world(engine, "rope")(start=ROPE_START, seed=seed, **rope) as world:
-        _settle(world, 50)
+        settle(world, 50)
         gaps = np.linalg.norm(np.diff(world.sense_points(), axis=0), axis=1)
         follow_k, strain = follow_rate(world, [0.0, 0.003, 0.0, 0.0, 0.0, 0.0], 33)
         return {
@@ -68,21 +63,22 @@ def cloth_probe(engine, n=15, seed=0, **cloth):
     make = engine_world(engine, "cloth")
     edges = _grid_edges(n)
     results = {}
-    with make(n=n, size=0.5, grasp=[[n * (n - 1)], [n * n - 1]], height=0.8, **cloth) as world:
-        _settle(world, 100)
+    corners = [[n * (n - 1)], [n * n - 1]]
+    with make(n=n, size=0.5, grasp=corners, height=0.8, seed=seed, **cloth) as world:
+        settle(world, 100)
         points = world.sense_points()
         rest = np.linalg.norm(np.subtract(*world.rest_points[edges.T]), axis=1)
         lengths = np.linalg.norm(np.subtract(*points[edges.T]), axis=1)
         results["hang_strain"] = float(np.mean(lengths / rest - 1.0))
         results["hang_drop"] = float(0.8 - points[:, 2].min())
     with make(n=n, size=0.5, grasp=[list(range(n))], height=0.8, seed=seed, **cloth) as world:
-        _settle(world, 100)
+        settle(world, 100)
         results["droop"] = float(0.8 - world.sense_points()[-n:, 2].mean())
     table = (0.25, 0.25, 0.4, 0.4, 0.3)  # under all of the cloth, 30 cm up
     with make(n=n, size=0.5, grasp=[[0]], table=table, height=0.31, seed=seed, **cloth) as world:
         # 5 commands to fall the centimetre onto the table: after 50 still ones, pybullet has
         # put the resting cloth to sleep, and a pull then moves the held node alone
-        _settle(world, 5)
+        settle(world, 5)
         results["follow_k"], _ = follow_rate(world, [0.0, 0.002, 0.0, 0.0, 0.0, 0.0], 25)
     return results
 

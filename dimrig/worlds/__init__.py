@@ -41,7 +41,7 @@ from .rigid import RigidWorld  # noqa: E402
 from .rope import BulletRope  # noqa: E402
 
 # MuJoCo's worlds are the optional extra `mujoco`: imported when asked for
-OPTIONAL = {"MujocoCloth": ".mujoco_cloth", "MujocoRope": ".mujoco_rope"}
+OPTIONAL = ("MujocoCloth", "MujocoRope")
 # The worlds of each engine by what they hold: the experiments' `engine`
 ENGINES = {
     "bullet": {"rope": "BulletRope", "cloth": "BulletCloth"},
@@ -55,7 +55,6 @@ __all__ = [
     "RigidWorld",
     "SimulationError",
     "engine_world",
-    *OPTIONAL,
 ]
 
 
@@ -82,6 +81,8 @@ def __getattr__(name):
         raise ImportError(
             f"{name} needs MuJoCo, the optional extra: pip install '.[mujoco]'"
         ) from None
-    import importlib
+    # imported by name, so that a run's cache key, which follows import statements
+    # (`dimrig.runs`), covers the MuJoCo worlds' code
+    from . import mujoco_cloth, mujoco_rope
 
-    return getattr(importlib.import_module(OPTIONAL[name], __name__), name)
+    return getattr(mujoco_cloth if name == "MujocoCloth" else mujoco_rope, name)

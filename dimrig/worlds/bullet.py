@@ -13,10 +13,15 @@ import pybullet as p
 from scipy.spatial.transform import Rotation
 
 from .. import _checks
-from ..interfaces import World, checked_command, checked_grasp, checked_gripper, checked_sane
+from ..interfaces import (
+    ALL_DOFS,
+    World,
+    checked_command,
+    checked_grasp,
+    checked_gripper,
+    checked_sane,
+)
 from ..kinematics import apply_twist
-
-ALL_DOFS = (0, 1, 2, 3, 4, 5)
 
 
 def bullet_quaternion(R):

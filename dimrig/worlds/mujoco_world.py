@@ -12,12 +12,15 @@ comes from MuJoCo's distance query (`mj_geomDistance`).
 MuJoCo is optional (`pip install '.[mujoco]'`): only `dimrig.worlds.mujoco_*` import it.
 """
 
+import warnings
+
 import mujoco
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .. import _checks
 from ..interfaces import (
+    ALL_DOFS,
     SimulationError,
     World,
     checked_command,
@@ -27,9 +30,9 @@ from ..interfaces import (
 )
 from ..kinematics import apply_twist
 
-ALL_DOFS = (0, 1, 2, 3, 4, 5)
 GRIPPER = '<body name="gripper{g}" mocap="true" pos="{x} {y} {z}"><geom name="gripper{g}" \
 type="sphere" size="{radius}" contype="0" conaffinity="0" rgba="0.9 0.2 0.2 1"/></body>'
+REACH = 100.0  # metres: how far `closest` looks for an obstacle, as the Bullet worlds do
 # A hold is as stiff as MuJoCo allows a soft constraint: a time constant of two steps,
 # critically damped (solref), and an impedance near 1 (solimp), so that a held point lags its
 # gripper by well under a millimetre (Bullet's pins hold with a force of up to 1000 N).
@@ -78,6 +81,7 @@ class MujocoWorld(World):
 
     def add_plane(self, friction=0.5):
         """The floor, z = 0: an obstacle the grippers are kept off."""
+        self._unbuilt("add_plane")
         self._obstacles.append(
             f'<geom name="obstacle{len(self._obstacles)}" type="plane" size="10 10 0.1" '
             f'friction="{friction} 0.005 0.0001"/>'
@@ -85,6 +89,7 @@ class MujocoWorld(World):
 
     def add_box(self, center, half_extents, friction=0.5):
         """A static box, such as a table top."""
+        self._unbuilt("add_box")
         x, y, z = center
         a, b, c = half_extents
         self._obstacles.append(
@@ -94,11 +99,16 @@ class MujocoWorld(World):
 
     def add_cylinder(self, x, y, radius, height, friction=0.3):
         """A static upright cylinder standing on the floor."""
+        self._unbuilt("add_cylinder")
         self._obstacles.append(
             f'<geom name="obstacle{len(self._obstacles)}" type="cylinder" '
             f'pos="{x} {y} {height / 2}" size="{radius} {height / 2}" '
             f'friction="{friction} 0.005 0.0001"/>'
         )
+
+    def _unbuilt(self, name):
+        if self.model is not None:
+            raise RuntimeError(f"{name}: a MuJoCo world's obstacles are built with its model")
 
     def _build(self, bodies, slot_body, n_grippers, *, integrator):
         """Compile the model: the obstacles, the object's `bodies` (MJCF) and `n_grippers`
@@ -206,11 +216,13 @@ class MujocoWorld(World):
         best, between = None, np.zeros(6)
         for obstacle in self._obstacle_geoms:
             distance = mujoco.mj_geomDistance(
-                model, data, self._gripper_geoms[g], obstacle, 100.0, between
+                model, data, self._gripper_geoms[g], obstacle, REACH, between
             )
             if best is None or distance < best[0]:
                 best = (distance, between.copy())
         distance, (p_gripper, p_obstacle) = best[0], best[1].reshape(2, 3)
+        if distance >= REACH:
+            return None  # nothing within reach, as Bullet's query finds nothing
         if distance < 0:
             # Inside the obstacle the two points swap sides: report contact along the way out
             out = p_obstacle - p_gripper
@@ -233,6 +245,8 @@ class MujocoWorld(World):
             self._step(model, data)
         for _ in range(self.settle_steps):
             self._step(model, data)
+        # a step's positions are those it started from: bring them up to the state it left
+        mujoco.mj_forward(model, data)
         if _resets(data) > resets:
             # MuJoCo resets a simulation whose state blew up: what it hands back is not a state
             raise SimulationError(
@@ -279,3 +293,12 @@ def _resets(data):
     """How many times MuJoCo has reset this simulation for a bad position, velocity or
     acceleration (each reset counts a warning)."""
     return sum(data.warning[kind].number for kind in BLOW_UPS)
+
+
+def _warn(message):
+    """MuJoCo's warnings as Python's, not a MUJOCO_LOG.TXT in the working folder; a reset after
+    a blow-up also raises SimulationError (`_resets`)."""
+    warnings.warn(f"MuJoCo: {message.strip()}", RuntimeWarning, stacklevel=2)
+
+
+mujoco.set_mju_user_warning(_warn)
