@@ -237,14 +237,14 @@ CHECKS = [
         ],
     ),
     (
-        exercises.check_hold_offset,
-        S.hold_offset,
+        exercises.check_held_point,
+        S.held_point,
         [
-            (lambda T, p: T[:3, :3] @ (p - T[:3, 3]), "by R^T"),
-            (lambda T, p: p - T[:3, 3], "world's frame"),
-            (lambda T, p: T[:3, :3].T @ p - T[:3, 3], "subtract the gripper's position first"),
-            (lambda T, p: T[:3, :3].T @ (T[:3, 3] - p), "sign is flipped"),
-            (lambda T, p: np.zeros(3), "not the point in the gripper's frame"),
+            (lambda T, o: T[:3, 3] + T[:3, :3].T @ o, "by R^T"),
+            (lambda T, o: T[:3, 3] + o, "turn it into the world's"),
+            (lambda T, o: T[:3, :3] @ o, "add the gripper's position"),
+            (lambda T, o: T[:3, :3] @ o - T[:3, 3], "added, not subtracted"),
+            (lambda T, o: np.zeros(3), "not the held point in the world"),
         ],
     ),
 ]

@@ -20,7 +20,7 @@ the library's answer, and returns a Feedback that reads as advice, not as a trac
 - beyond        chapters 11-12: a finite-difference column (forward and central), the chained
                 Jacobian, the damped least-squares step
 - models        chapter 13: Broyden's update of the adaptive Jacobian, a model's prediction error
-- engines       chapter 14: a held point in its gripper's frame (what a MuJoCo grasp stores)
+- engines       chapter 14: where a held point is, from its offset in its gripper's frame
 
 The teacher's answers are in `dimrig.exercises.solutions`. Importing this package needs
 numpy and scipy only: no simulator, no viewer.
@@ -35,7 +35,7 @@ from .beyond import (
 )
 from .clamp import check_clamp_step, check_weighted_clamp
 from .cloth import check_mirror_twist, check_reflection, check_table_targets
-from .engines import check_hold_offset
+from .engines import check_held_point
 from .feedback import Feedback
 from .jacobian_blocks import check_point_velocity, check_rotation_block
 from .models import check_broyden_update, check_prediction_error
@@ -62,7 +62,7 @@ __all__ = [
     "check_escape_direction",
     "check_finite_difference_column",
     "check_geodesic_distances",
-    "check_hold_offset",
+    "check_held_point",
     "check_mirror_twist",
     "check_null_space_projector",
     "check_point_velocity",

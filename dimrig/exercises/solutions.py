@@ -82,8 +82,8 @@ def finite_difference_column(after_nudge, after_still, h):
     return ((after_nudge - after_still) / h).ravel()
 
 
-def hold_offset(gripper_pose, point):
-    return gripper_pose[:3, :3].T @ (np.asarray(point) - gripper_pose[:3, 3])
+def held_point(gripper_pose, offset):
+    return gripper_pose[:3, 3] + gripper_pose[:3, :3] @ np.asarray(offset)
 
 
 def chained_jacobian(J_object, J_arm):

@@ -18,7 +18,7 @@ PROBED = {
 }
 
 
-def _on(engine):
+def on_engine(engine):
     """The experiment's `engine` argument: none for Bullet, so that its runs are Figs. 2, 5
     and 7's own (one cache entry each)."""
     return {} if engine == "bullet" else {"engine": engine}
@@ -28,7 +28,7 @@ def engine_runs(quick):
     """Each panel's runs on each engine, every seed, and each engine's probes."""
     make = {"rope": rope_run, "cloth": spreading_run}
     runs = {
-        (task, engine, noise, seed): make[task](quick, noise=noise, seed=seed, **_on(engine))
+        (task, engine, noise, seed): make[task](quick, noise=noise, seed=seed, **on_engine(engine))
         for task, noise in PANELS
         for engine in ENGINES
         for seed in SEEDS[quick]
