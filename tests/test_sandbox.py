@@ -142,3 +142,24 @@ def test_the_sandbox_keeps_the_python_it_needs_and_nothing_of_the_clone():
     assert binds[::3] == ["--ro-bind"] * len(bound)
     assert str(sandbox.PACKAGE) in bound and str(sandbox.PACKAGE.parent) not in bound
     assert any(sys.prefix.startswith(folder) for folder in bound)  # the interpreter's packages
+
+
+def test_a_killed_graders_scratch_is_swept_by_the_next_one(tmp_path):
+    """A grader killed with SIGKILL cannot remove its scratch folder; the next grader removes
+    every one whose grader no longer runs, and leaves a running grader's alone."""
+    import subprocess
+    import sys
+
+    from dimrig.course.answers import SCRATCH, sweep_scratch
+
+    gone = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
+    )
+    dead = tmp_path / f"{SCRATCH}{int(gone.stdout)}-abc"
+    (dead / "run-1" / "tmp").mkdir(parents=True)
+    alive = tmp_path / f"{SCRATCH}{os.getpid()}-def"
+    alive.mkdir()
+    other = tmp_path / f"{SCRATCH}notapid"
+    other.mkdir()
+    assert sweep_scratch(tmp_path) == [dead]
+    assert not dead.exists() and alive.exists() and other.exists()

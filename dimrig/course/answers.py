@@ -34,6 +34,7 @@ from ..lifetime import child_environment
 from . import sandbox
 
 ROOT = str(Path(__file__).resolve().parents[2])  # the folder that holds `dimrig`
+SCRATCH = "dimrig-grade-"  # each submission's scratch folder, under the system's temporary one
 MEMORY_LIMIT = 4 * 2**30  # bytes of address space the process may map
 FILE_LIMIT = 256 * 2**20  # bytes in any one file it writes
 REPLY_LIMIT = 64 * 2**20  # bytes of one reply: larger is refused
@@ -64,7 +65,8 @@ class Answers:
         self.forbids = [str(name) for name in forbids]  # "module:name", out of order for good
         self.defined, self.notes, self.process = [], [], None
         self._functions = {}
-        self._folder = tempfile.TemporaryDirectory(prefix="dimrig-grade-")
+        sweep_scratch()
+        self._folder = tempfile.TemporaryDirectory(prefix=f"{SCRATCH}{os.getpid()}-")
         self._start()
 
     def _start(self):
@@ -186,6 +188,32 @@ class Answers:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def sweep_scratch(root=None):
+    """Remove the scratch folders that graders killed before they could (SIGKILL leaves no
+    time to clean up): each is named after its grader's process id, and one whose grader no
+    longer runs is left over. Returns the folders removed."""
+    import shutil
+
+    removed = []
+    for folder in Path(root or tempfile.gettempdir()).glob(f"{SCRATCH}*-*"):
+        owner = folder.name[len(SCRATCH) :].split("-", 1)[0]
+        if not owner.isdigit() or _running(int(owner)):
+            continue
+        shutil.rmtree(folder, ignore_errors=True)
+        removed.append(folder)
+    return removed
+
+
+def _running(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process: running
+        return True
+    return True
 
 
 class RemoteFunction(AnswerElsewhere):
