@@ -13,7 +13,7 @@ from dimrig.exercises import feedback, registry, solutions
 
 
 def test_every_exercise_is_declared_once_with_a_solution_worth_its_points():
-    assert len(registry.EXERCISES) == 26 and len(REGISTRY) == 13
+    assert len(registry.EXERCISES) == 27 and len(REGISTRY) == 14  # 14 chapters
     for exercise in registry.EXERCISES.values():
         assert getattr(exercises, exercise.checker.__name__) is exercise.checker
         copy = {"np": np}  # the solution's own code, as the teacher's edition holds it
