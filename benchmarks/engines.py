@@ -6,9 +6,11 @@ cloth spreading at 15 x 15, 30 x 30 and 45 x 45 nodes, on pybullet and on MuJoCo
 An iteration is the whole of one pass of `dimrig.run` (sensing, the controller's step, the
 world's `move_grippers`), timed by the run's own progress callback; a row is the median over
 the iterations after the first five of every repeat, the two engines run one after the other
-within each repeat so that they share the machine alike. The Bullet cloth at 45 x 45 is the
-paper-scale world (`experiments.cloth.PAPER_SCALE`: springs 120, 1/1440 s, 8 + 4 sub-steps);
-the others are the experiments' defaults. MuJoCo's cloth is `MujocoCloth`'s defaults at every
+within each repeat so that they share the machine alike. The Bullet cloth at 30 x 30 and
+45 x 45 is the paper-scale world (`experiments.cloth.PAPER_SCALE`: springs 120, 1/1440 s,
+8 + 4 sub-steps): with the 15 x 15 cloth's settings (springs 40, 1/240 s) the 30 x 30 one blew
+up as it settled (measured 2026-12-17: its points spread over 2.66 m), its nodes too light for
+the step. The rope and the 15 x 15 cloth are the experiments' defaults. MuJoCo's cloth is `MujocoCloth`'s defaults at every
 size (tuned at 15 x 15 by `experiments.engines`' probes; an equal cloth at 45 x 45 is not
 claimed here). The settling before control is not counted.
 """
@@ -40,7 +42,7 @@ def cases(sizes):
 
     yield "rope (50 capsules)", rope_winding, {engine: {"engine": engine} for engine in ENGINES}
     for n in sizes:
-        bullet = dict(PAPER_SCALE["cloth"]) if n == 45 else {}
+        bullet = dict(PAPER_SCALE["cloth"]) if n >= 30 else {}
         yield (
             f"cloth {n} x {n}",
             cloth_spreading,
