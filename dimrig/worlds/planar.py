@@ -18,7 +18,7 @@ import numpy as np
 import pymunk
 
 from .. import _checks
-from ..interfaces import SimulationError, World, checked_command, checked_grasp, checked_gripper
+from ..interfaces import World, checked_command, checked_grasp, checked_gripper, checked_sane
 from ..kinematics import rotation_from_vector
 
 PLANAR_DOFS = (0, 1, 5)
@@ -243,12 +243,9 @@ class PlanarRope(World):
         return float(np.max(gaps - self.spacing) / self.spacing)
 
     def _check_sane(self):
-        xy = self.sense_points()[:, :2]
-        if not np.all(np.isfinite(xy)) or np.abs(xy).max() > 100 * self.length:
-            raise SimulationError(
-                "PlanarRope blew up (a node is NaN or far off the table): lower dt or "
-                "the gripper speed"
-            )
+        """Raise SimulationError if the simulation blew up (`interfaces.checked_sane`, the
+        bound every world shares)."""
+        checked_sane(self.sense_points(), self.rest_points, "PlanarRope")
 
     def __repr__(self):
         return (
