@@ -36,7 +36,7 @@ def test_a_held_point_follows_its_gripper_and_a_released_one_does_not(make):
             world.move_grippers(lift)
         gripper = world.gripper_poses()[0, :3, 3]
         assert gripper[2] == pytest.approx(world.rest_points[held, 2] + 0.06, abs=1e-9)
-        assert np.linalg.norm(world.sense_points()[held] - gripper) < 1e-3
+        assert np.linalg.norm(world.sense_points()[held] - gripper) < 2e-3  # as Bullet's rope
         world.release(0)
         for _ in range(20):
             world.move_grippers(lift)
@@ -108,17 +108,12 @@ def test_bad_input_is_refused_with_the_argument_named():
 
 
 def test_a_blow_up_raises_instead_of_returning_a_state():
-    with MujocoRope(n=10, length=0.25) as rope:
-        fling = _still(rope)
-        fling[0, 0] = 5.0  # 5 m in one command: the held capsule tears at the rope
-        with pytest.raises(SimulationError, match="MujocoRope blew up"):
-            with pytest.warns(RuntimeWarning, match="MuJoCo: Nan, Inf or huge value"):
-                rope.move_grippers(fling)
-    with MujocoCloth(n=4) as cloth:
-        cloth.data.qvel[:] = 1e30  # what a diverging solver does: MuJoCo resets, we raise
-        with pytest.raises(SimulationError, match="blew up"):
-            with pytest.warns(RuntimeWarning, match="MuJoCo"):
-                cloth.move_grippers(_still(cloth))
+    for world in (MujocoRope(n=10, length=0.25), MujocoCloth(n=4)):
+        with world:
+            world.data.qvel[:] = 1e30  # what a diverging solver does: MuJoCo resets, we raise
+            with pytest.raises(SimulationError, match=f"{type(world).__name__} blew up"):
+                with pytest.warns(RuntimeWarning, match="MuJoCo: Nan, Inf or huge value"):
+                    world.move_grippers(_still(world))
 
 
 def test_the_same_commands_give_the_same_points():

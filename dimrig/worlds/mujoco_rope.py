@@ -19,9 +19,14 @@ class MujocoRope(MujocoWorld):
     `cylinder` is an optional (x, y, radius, height) obstacle. Every velocity decays at the
     rate `damping` (per second): ln 2, as Bullet's linear and angular damping of 0.5 halve
     its rope's capsules' velocities every second. The arguments that `BulletRope` shares
-    mean what they mean there; its joints are springy constraints, these are exact. MuJoCo's
-    implicitfast integrator at 1/240 s, 4 steps moving the grippers and 6 settling, as in
-    Bullet.
+    mean what they mean there; its joints are springy constraints, these are exact. The ball
+    joints are damped by `joint_damping` (N m s): with 1e-4 and with 3e-4 every seed of
+    `rope_winding` tried blew up after 427-446 of its 800 iterations, the rope's far end
+    whipping as the held end rose (at 1/240 s and at 1/480 s alike); with 6e-4 and 1e-3 none
+    did (1e-3: 5 seeds of 5). The price, measured by `experiments.engines.rope_probe`: a drag
+    reaches further along this rope than along Bullet's (its fitted k 1.3 against 2.4).
+    MuJoCo's
+    implicitfast integrator at 1/240 s, 4 steps a command, as in Bullet.
 
     >>> with MujocoRope(n=10, length=0.25) as rope:
     ...     rope.sense_points().shape, rope.gripper_poses().shape
@@ -44,10 +49,10 @@ class MujocoRope(MujocoWorld):
         mass=0.01,
         friction=0.5,
         damping=BULLET_ROPE_DAMPING,
-        joint_damping=1e-4,
+        joint_damping=1e-3,
         dt=1.0 / 240.0,
         steps_per_command=4,
-        settle_steps=6,
+        settle_steps=2,
         **options,
     ):
         layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
