@@ -25,8 +25,8 @@ class MujocoRope(MujocoWorld):
     whipping as the held end rose (at 1/240 s and at 1/480 s alike); with 6e-4 and 1e-3 none
     did (1e-3: 5 seeds of 5). The price, measured by `experiments.engines.rope_probe`: a drag
     reaches further along this rope than along Bullet's (its fitted k 1.3 against 2.4).
-    MuJoCo's
-    implicitfast integrator at 1/240 s, 4 steps a command, as in Bullet.
+    MuJoCo's implicitfast integrator at 1/240 s, 4 steps moving the grippers and 6 settling,
+    as in Bullet.
 
     >>> with MujocoRope(n=10, length=0.25) as rope:
     ...     rope.sense_points().shape, rope.gripper_poses().shape
@@ -52,7 +52,7 @@ class MujocoRope(MujocoWorld):
         joint_damping=1e-3,
         dt=1.0 / 240.0,
         steps_per_command=4,
-        settle_steps=2,
+        settle_steps=6,
         **options,
     ):
         layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
