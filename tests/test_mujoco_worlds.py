@@ -36,7 +36,7 @@ def test_a_held_point_follows_its_gripper_and_a_released_one_does_not(make):
             world.move_grippers(lift)
         gripper = world.gripper_poses()[0, :3, 3]
         assert gripper[2] == pytest.approx(world.rest_points[held, 2] + 0.06, abs=1e-9)
-        assert np.linalg.norm(world.sense_points()[held] - gripper) < 2e-3  # as Bullet's rope
+        assert np.linalg.norm(world.sense_points()[held] - gripper) < 1e-3
         world.release(0)
         for _ in range(20):
             world.move_grippers(lift)

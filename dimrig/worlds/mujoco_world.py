@@ -35,7 +35,7 @@ type="sphere" size="{radius}" contype="0" conaffinity="0" rgba="0.9 0.2 0.2 1"/>
 REACH = 100.0  # metres: how far `closest` looks for an obstacle, as the Bullet worlds do
 # A hold is as stiff as MuJoCo allows a soft constraint: a time constant of two steps,
 # critically damped (solref), and an impedance near 1 (solimp), so that a held point lags its
-# gripper by a millimetre or two, as Bullet's pins let it (they hold with up to 1000 N).
+# gripper by well under a millimetre (Bullet's pins hold with a force of up to 1000 N).
 HOLD_SOFTNESS = 'solref="{timeconst} 1" solimp="0.99 0.999 0.001"'
 
 
