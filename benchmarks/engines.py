@@ -10,9 +10,9 @@ within each repeat so that they share the machine alike. The Bullet cloth at 30 
 45 x 45 is the paper-scale world (`experiments.cloth.PAPER_SCALE`: springs 120, 1/1440 s,
 8 + 4 sub-steps): with the 15 x 15 cloth's settings (springs 40, 1/240 s) the 30 x 30 one blew
 up as it settled (measured 2026-12-17: its points spread over 2.66 m), its nodes too light for
-the step. The rope and the 15 x 15 cloth are the experiments' defaults. MuJoCo's cloth is `MujocoCloth`'s defaults at every
-size (tuned at 15 x 15 by `experiments.engines`' probes; an equal cloth at 45 x 45 is not
-claimed here). The settling before control is not counted.
+the step. The rope and the 15 x 15 cloth are the experiments' defaults. MuJoCo's cloth is
+`MujocoCloth`'s defaults at every size (tuned at 15 x 15 by `experiments.engines`' probes; an
+equal cloth at 45 x 45 is not claimed here). The settling before control is not counted.
 """
 
 import argparse

@@ -12,6 +12,14 @@ def _history(errors, coverage):
     return SimpleNamespace(errors=np.array(errors), coverage=np.array(coverage))
 
 
+def _curves(histories):
+    """claims' input, (errors, coverage) each (seeds, iterations), from per-seed runs."""
+    return {
+        key: (np.stack([h.errors for h in runs]), np.stack([h.coverage for h in runs]))
+        for key, runs in histories.items()
+    }
+
+
 def test_the_verdicts_say_on_which_engine_each_claim_holds():
     good = {
         ("rope", "bullet", 0.0): [_history([9, 5], [0, 0.1])] * 2,
@@ -21,7 +29,7 @@ def test_the_verdicts_say_on_which_engine_each_claim_holds():
         ("cloth", "mujoco", 0.0): [_history([9, 2], [0.3, 0.95]), _history([9, 4], [0.3, 0.6])],
         ("cloth", "mujoco", NOISE): [_history([9, 2], [0.3, 0.9])] * 2,
     }
-    verdicts = claims(good)
+    verdicts = claims(_curves(good))
     assert verdicts["fig2", "bullet"][0] and not verdicts["fig2", "mujoco"][0]
     assert verdicts["fig5", "bullet"][0] and not verdicts["fig5", "mujoco"][0]
     assert verdicts["fig7", "bullet"][0] and not verdicts["fig7", "mujoco"][0]

@@ -41,28 +41,50 @@ def engine_runs(quick):
     return runs
 
 
-def claims(histories):
-    """Which of the paper's claims hold, from {(task, engine, noise): [History per seed]}:
-    {(claim, engine): (holds, what was measured)}. Fig. 2: the rope winds around the
-    cylinder, rho ending below its start in every seed; Fig. 5: for low noise the cloth
-    covers the table (`cloth.COVERS` of its targets) in every seed; Fig. 7: higher noise
-    makes it diverge, some run at 20 mm ending with rho above its start."""
+def data_stem(task, engine, noise):
+    """The prefix of a panel's arrays in ext4's npz: rope_mujoco_0mm_errors, ..."""
+    return f"{task}_{engine}_{1000 * noise:.0f}mm"
+
+
+def saved_curves(arrays):
+    """{(task, engine, noise): (errors, coverage)}, each (seeds, iterations), from ext4's npz
+    (or the arrays `draw_ext4` saves in it): what `claims` reads."""
+    return {
+        (task, engine, noise): (
+            arrays[f"{data_stem(task, engine, noise)}_errors"],
+            arrays[f"{data_stem(task, engine, noise)}_coverage"],
+        )
+        for task, noise in PANELS
+        for engine in ENGINES
+    }
+
+
+def claims(curves):
+    """Which of the paper's claims hold, from {(task, engine, noise): (errors, coverage)},
+    each (seeds, iterations) (`saved_curves`): {(claim, engine): (holds, what was measured)}.
+    Fig. 2: the rope winds around the cylinder, rho ending below its start in every seed;
+    Fig. 5: for low noise the cloth covers the table (`cloth.COVERS` of its targets) in every
+    seed; Fig. 7: higher noise makes it diverge, some run at 20 mm ending with rho above its
+    start."""
     verdicts = {}
     for engine in ENGINES:
-        rope = histories["rope", engine, 0.0]
-        fell = sum(h.errors[-1] < h.errors[0] for h in rope)
-        verdicts["fig2", engine] = (fell == len(rope), f"rho fell in {fell} of {len(rope)} seeds")
-        spread = histories["cloth", engine, 0.0]
-        covers = sum(h.coverage[-1] >= COVERS for h in spread)
-        verdicts["fig5", engine] = (
-            covers == len(spread),
-            f"{covers} of {len(spread)} seeds covered {100 * COVERS:.0f} % of the table",
+        errors, _ = curves["rope", engine, 0.0]
+        fell = int(np.sum(errors[:, -1] < errors[:, 0]))
+        verdicts["fig2", engine] = (
+            fell == len(errors),
+            f"rho fell in {fell} of {len(errors)} seeds",
         )
-        noisy = histories["cloth", engine, NOISE]
-        diverged = sum(h.errors[-1] > h.errors[0] for h in noisy)
+        _, coverage = curves["cloth", engine, 0.0]
+        covers = int(np.sum(coverage[:, -1] >= COVERS))
+        verdicts["fig5", engine] = (
+            covers == len(coverage),
+            f"{covers} of {len(coverage)} seeds covered {100 * COVERS:.0f} % of the table",
+        )
+        errors, _ = curves["cloth", engine, NOISE]
+        diverged = int(np.sum(errors[:, -1] > errors[:, 0]))
         verdicts["fig7", engine] = (
             diverged > 0,
-            f"{diverged} of {len(noisy)} runs at {1000 * NOISE:.0f} mm ended above their start",
+            f"{diverged} of {len(errors)} runs at {1000 * NOISE:.0f} mm ended above their start",
         )
     return verdicts
 
@@ -89,7 +111,7 @@ def draw_ext4(out, quick, results):
             group = histories[task, engine, noise]
             values = np.stack([getattr(h, quantity) for h in group])
             curves[engine] = 100 * values if quantity == "coverage" else values
-            stem = f"{task}_{engine}_{1000 * noise:.0f}mm"
+            stem = data_stem(task, engine, noise)
             arrays[f"{stem}_errors"] = np.stack([h.errors for h in group])
             arrays[f"{stem}_coverage"] = np.stack([h.coverage for h in group])
             rows.append((task, engine, noise, group))
@@ -151,7 +173,7 @@ def draw_ext4(out, quick, results):
         + "; the probes (`experiments.engines`), Bullet against MuJoCo: "
         + ", ".join(probe_parts)
     )
-    verdicts = claims(histories)
+    verdicts = claims(saved_curves(arrays))
     sentences = []
     for claim in ("fig2", "fig5", "fig7"):
         holding = [engine for engine in ENGINES if verdicts[claim, engine][0]]
