@@ -35,16 +35,28 @@ class Coverage(Task):
     def __init__(self, targets, covered=0.01):
         self.target_points = _checks.points(targets, "targets")
         self.covered = _checks.nonnegative(covered, "covered")
+        self._last = None  # the last query: (points, targets, distances, nearest)
 
     def targets(self, points):
         """GetTargets: the fixed targets, whatever the object does."""
         return self.target_points
 
     def _nearest(self, points, targets):
+        """(points, targets, distances, nearest): each target's nearest point. The main loop
+        asks rho, the desired displacement and the coverage of the same points, so the last
+        query is kept and answers again while the points and targets are equal to its own."""
         points = _checks.points(points)
         targets = _checks.points(targets, "targets")
+        last = self._last
+        if (
+            last is not None
+            and np.array_equal(last[0], points)
+            and np.array_equal(last[1], targets)
+        ):
+            return last
         distances, nearest = cKDTree(points).query(targets)
-        return points, targets, distances, nearest
+        self._last = (points.copy(), targets.copy(), distances, nearest)
+        return self._last
 
     def desired(self, points, targets):
         """DesiredDisplacement: (P, 3), each point pulled toward its uncovered targets."""

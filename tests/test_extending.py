@@ -51,7 +51,8 @@ def test_a_new_task_runs_on_both_ropes_unchanged(make, params, iterations):
         assert isinstance(task, Task) and np.isnan(task.coverage(rest, task.targets(rest)))
         controller = dimrig.Controller.for_world(world, params)
         history = dimrig.run(world, task, controller, iterations)
-    # the gripper drags the rope toward the arc: rho falls, and the middle moves toward +y
+    # the gripper drags the rope toward the arc: rho falls, and the quarter of the rope nearest
+    # the gripper moves toward +y (the rest, its joints free to turn, is first drawn along)
     assert history.errors[-1] < 0.9 * history.errors[0]
-    middle = len(rest) // 2
-    assert history.points[-1, middle, 1] > rest[middle, 1] + 0.005
+    near = slice(0, len(rest) // 4)
+    assert history.points[-1, near, 1].mean() > rest[near, 1].mean() + 0.02

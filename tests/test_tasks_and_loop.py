@@ -31,6 +31,18 @@ def _rigid_setup(obstacles=(), seed=0):
     return world, task, controller
 
 
+def test_coverage_answers_for_the_points_it_is_given_not_the_last_ones():
+    task = Coverage([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]], covered=0.01)
+    points = np.array([[0.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    targets = task.targets(points)
+    assert task.error(points, targets) == pytest.approx(1.0)
+    assert task.coverage(points, targets) == 0.5
+    points[0] = [0.0, 0.0, 1.0]  # moved in place: the kept query no longer answers
+    assert task.error(points, targets) == pytest.approx(1.0 + np.sqrt(2.0))
+    assert task.coverage(points, targets) == 0.0
+    np.testing.assert_allclose(task.desired(points, targets)[0], [1.0, 0.0, -2.0])
+
+
 def test_run_drives_a_rigid_object_onto_its_targets():
     world, task, controller = _rigid_setup()
     history = dimrig.run(world, task, controller, iterations=150)

@@ -10,7 +10,6 @@ Bullet's own collision detector (getClosestPoints), as in the paper.
 
 import numpy as np
 import pybullet as p
-from scipy.spatial.transform import Rotation
 
 from .. import _checks
 from ..interfaces import (
@@ -25,8 +24,37 @@ from ..kinematics import apply_twist
 
 
 def bullet_quaternion(R):
-    """pybullet's (x, y, z, w) quaternion of a rotation matrix."""
-    return Rotation.from_matrix(R).as_quat().tolist()
+    """pybullet's (x, y, z, w) unit quaternion of a rotation matrix, by Shepperd's method: the
+    largest of |w|, |x|, |y|, |z| is found from the trace and the diagonal and computed first,
+    so that the other three are never divided by a small number. (scipy's Rotation gives the
+    same, but it cost a rope's command more than its capsules' sub-steps' bookkeeping.)
+
+    >>> np.round(bullet_quaternion(np.diag([1.0, -1.0, -1.0])), 6).tolist()  # half turn about x
+    [1.0, 0.0, 0.0, 0.0]
+    """
+    R = np.asarray(R, dtype=float).tolist()
+    diagonal = [R[0][0], R[1][1], R[2][2]]
+    trace = sum(diagonal)
+    i = max(range(3), key=diagonal.__getitem__)
+    if trace >= diagonal[i]:
+        w = 0.5 * np.sqrt(1.0 + trace)
+        q = [
+            (R[2][1] - R[1][2]) / (4 * w),
+            (R[0][2] - R[2][0]) / (4 * w),
+            (R[1][0] - R[0][1]) / (4 * w),
+            w,
+        ]
+    else:
+        j, k = (i + 1) % 3, (i + 2) % 3
+        largest = 0.5 * np.sqrt(1.0 + diagonal[i] - diagonal[j] - diagonal[k])
+        q = [0.0, 0.0, 0.0, (R[k][j] - R[j][k]) / (4 * largest)]
+        q[i], q[j], q[k] = (
+            largest,
+            (R[j][i] + R[i][j]) / (4 * largest),
+            (R[k][i] + R[i][k]) / (4 * largest),
+        )
+    norm = np.sqrt(sum(c * c for c in q))
+    return [float(c / norm) for c in q]
 
 
 def pose_matrix(position, quaternion):
@@ -70,7 +98,7 @@ class BulletWorld(World):
         # Enough solver iterations for the grasp pins to hold the rope without lag.
         self._call(p.setPhysicsEngineParameter, numSolverIterations=solver_iterations)
         plane = self._call(p.createCollisionShape, p.GEOM_PLANE)
-        self.table = self._call(p.createMultiBody, 0, plane)
+        self.table = self._body(0, plane)
         self._call(p.changeDynamics, self.table, -1, lateralFriction=0.5)
         self.obstacles.append(self.table)
 
@@ -78,6 +106,20 @@ class BulletWorld(World):
         if self.client is None:
             raise RuntimeError("this world is closed: make a new one")
         return function(*args, **kwargs, physicsClientId=self.client)
+
+    def _body(self, mass, shape, position=(0.0, 0.0, 0.0), orientation=(0.0, 0.0, 0.0, 1.0)):
+        """A body of one collision shape, `mass` kg (0: static): a rigid body (btRigidBody),
+        as the 2013 code built its rope's capsules (Berkeley's bulletsim), not pybullet's
+        default btMultiBody, whose Featherstone solver took twice the time of a step for the
+        same rope (benchmarks/README.md, 'Rigid bodies')."""
+        return self._call(
+            p.createMultiBody,
+            mass,
+            shape,
+            basePosition=list(position),
+            baseOrientation=list(orientation),
+            useMaximalCoordinates=True,
+        )
 
     # -- life cycle ---------------------------------------------------------------------------
 
@@ -98,7 +140,7 @@ class BulletWorld(World):
     def add_box(self, center, half_extents):
         """A static box, such as a table top."""
         shape = self._call(p.createCollisionShape, p.GEOM_BOX, halfExtents=list(half_extents))
-        body = self._call(p.createMultiBody, 0, shape, basePosition=list(center))
+        body = self._body(0, shape, center)
         self._call(p.changeDynamics, body, -1, lateralFriction=0.5)
         self.obstacles.append(body)
         return body
@@ -106,14 +148,14 @@ class BulletWorld(World):
     def add_cylinder(self, x, y, radius, height):
         """A static upright cylinder standing on the table."""
         shape = self._call(p.createCollisionShape, p.GEOM_CYLINDER, radius=radius, height=height)
-        body = self._call(p.createMultiBody, 0, shape, basePosition=[x, y, height / 2])
+        body = self._body(0, shape, (x, y, height / 2))
         self._call(p.changeDynamics, body, -1, lateralFriction=0.3)
         self.obstacles.append(body)
         return body
 
     def _add_gripper(self, position):
         shape = self._call(p.createCollisionShape, p.GEOM_SPHERE, radius=self.gripper_radius)
-        body = self._call(p.createMultiBody, 0, shape, basePosition=list(position))
+        body = self._body(0, shape, position)
         self._call(p.setCollisionFilterGroupMask, body, -1, 0, 0)  # collides with nothing
         self._grippers.append(body)
         self.grasped.append(np.zeros(0, dtype=np.intp))

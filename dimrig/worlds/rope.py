@@ -60,9 +60,7 @@ class BulletRope(BulletWorld):
         along_x = p.getQuaternionFromEuler([0.0, np.pi / 2, 0.0])  # capsule axis z -> x
         self.capsules = []
         for position in self.rest_points:
-            body = self._call(
-                p.createMultiBody, mass, shape, basePosition=list(position), baseOrientation=along_x
-            )
+            body = self._body(mass, shape, position, along_x)
             self._call(
                 p.changeDynamics,
                 body,
