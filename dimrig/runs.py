@@ -76,6 +76,7 @@ class Run:
         return getattr(importlib.import_module(module), name)(**self.kwargs)
 
 
+@cache  # asked for every key, and a package's metadata is read from disk each time
 def _version(package):
     try:
         return metadata.version(package)
