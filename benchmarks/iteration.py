@@ -5,9 +5,10 @@ the controller, and the loop's own bookkeeping.
 
 Each case is the experiment's own world, task and controller (rope winding; cloth spreading
 at 15 x 15 and 30 x 30 nodes, and the paper's 45 x 45 as `--paper-scale` runs it,
-`experiments.cloth.PAPER_SCALE`), run by `dimrig.run` for a few iterations after the
-world has settled. The world and the controller are wrapped by timers: "simulator" is
-`move_grippers` (pybullet stepping the scene), "sensing" is `sense_points`,
+`experiments.cloth.PAPER_SCALE`, beside the paper's scale as it ran before 2026-12-17: the
+old settings, its bodies pybullet's default multibodies), run by `dimrig.run` for a few
+iterations after the world has settled. The world and the controller are wrapped by timers:
+"simulator" is `move_grippers` (pybullet stepping the scene), "sensing" is `sense_points`,
 `gripper_poses` and `closest`, "controller" is `Controller.step` (Algorithm 3, lines
 7-18), and "bookkeeping" is the rest of the iteration (the task's targets and rho, the
 History's strain and coverage). Medians over the iterations, in milliseconds.
@@ -16,8 +17,10 @@ History's strain and coverage). Medians over the iterations, in milliseconds.
 import argparse
 import time
 from collections import defaultdict
+from contextlib import nullcontext
 
 import numpy as np
+from rigid_bodies import multibodies  # benchmarks/, beside this file
 
 from dimrig import Controller, run
 from dimrig.experiments.cloth import (
@@ -130,12 +133,13 @@ def main():
     cases = [("rope winding", rope)] + [
         (f"cloth {n} x {n}", lambda n=n: cloth(n)) for n in args.sizes
     ]
-    # the paper's scale as it was before the settings study (benchmarks/cloth_settings.py),
-    # beside today's PAPER_SCALE, in the same run
+    # the paper's scale as it was before the settings study (benchmarks/cloth_settings.py) and
+    # before pybullet's bodies became rigid bodies, beside today's PAPER_SCALE, in the same run
     cases.append(("cloth 45 x 45, before", lambda: cloth(**PAPER_SCALE_BEFORE)))
     cases.append(("cloth 45 x 45, PAPER_SCALE", lambda: cloth(**PAPER_SCALE)))
     for name, make in cases:
-        P, total, parts = measure(make, args.iterations)
+        with multibodies() if name.endswith("before") else nullcontext():
+            P, total, parts = measure(make, args.iterations)
         ms = {k: f"{1e3 * v:.1f} ms" for k, v in parts.items()}
         print(
             f"| {name} | {P} | {1e3 * total:.1f} ms | {ms['simulator']} | {ms['sensing']} | "
