@@ -20,7 +20,7 @@ from collections import defaultdict
 from contextlib import nullcontext
 
 import numpy as np
-from rigid_bodies import multibodies  # benchmarks/, beside this file
+from rigid_bodies import multibodies  # benchmarks/rigid_bodies.py: run this as a script
 
 from dimrig import Controller, run
 from dimrig.experiments.cloth import (

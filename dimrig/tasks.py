@@ -32,10 +32,11 @@ class Coverage(Task):
     1.005
     """
 
+    _last = None  # the last query, (points, targets, distances, nearest): `_nearest`
+
     def __init__(self, targets, covered=0.01):
         self.target_points = _checks.points(targets, "targets")
         self.covered = _checks.nonnegative(covered, "covered")
-        self._last = None  # the last query: (points, targets, distances, nearest)
 
     def targets(self, points):
         """GetTargets: the fixed targets, whatever the object does."""

@@ -51,8 +51,9 @@ def test_a_new_task_runs_on_both_ropes_unchanged(make, params, iterations):
         assert isinstance(task, Task) and np.isnan(task.coverage(rest, task.targets(rest)))
         controller = dimrig.Controller.for_world(world, params)
         history = dimrig.run(world, task, controller, iterations)
-    # the gripper drags the rope toward the arc: rho falls, and the quarter of the rope nearest
-    # the gripper moves toward +y (the rest, its joints free to turn, is first drawn along)
+    # the gripper drags the rope toward the arc: rho falls, and the half of the rope nearest
+    # the gripper moves toward +y (measured: 57 mm on Bullet's rope, 63 mm on the planar one;
+    # Bullet's far half, its joints free to turn, is first drawn along the rope)
     assert history.errors[-1] < 0.9 * history.errors[0]
-    near = slice(0, len(rest) // 4)
-    assert history.points[-1, near, 1].mean() > rest[near, 1].mean() + 0.02
+    near = slice(0, len(rest) // 2)
+    assert history.points[-1, near, 1].mean() > rest[near, 1].mean() + 0.03

@@ -110,8 +110,8 @@ class BulletWorld(World):
     def _body(self, mass, shape, position=(0.0, 0.0, 0.0), orientation=(0.0, 0.0, 0.0, 1.0)):
         """A body of one collision shape, `mass` kg (0: static): a rigid body (btRigidBody),
         as the 2013 code built its rope's capsules (Berkeley's bulletsim), not pybullet's
-        default btMultiBody, whose Featherstone solver took twice the time of a step for the
-        same rope (benchmarks/README.md, 'Rigid bodies')."""
+        default btMultiBody, solved by Featherstone's algorithm: with those a rope run took
+        1.7 times as long (benchmarks/README.md, 'Rigid bodies against multibodies')."""
         return self._call(
             p.createMultiBody,
             mass,
