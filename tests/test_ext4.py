@@ -1,35 +1,28 @@
 """ext4, the two engines: its verdicts follow the data, and it draws from real runs of both."""
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
 from dimrig.figures.engines import ENGINES, NOISE, PANELS, claims, draw_ext4
 
 
-def _history(errors, coverage):
-    return SimpleNamespace(errors=np.array(errors), coverage=np.array(coverage))
-
-
-def _curves(histories):
-    """claims' input, (errors, coverage) each (seeds, iterations), from per-seed runs."""
-    return {
-        key: (np.stack([h.errors for h in runs]), np.stack([h.coverage for h in runs]))
-        for key, runs in histories.items()
-    }
+def _seeds(*runs):
+    """claims' input for one panel, (errors, coverage) each (seeds, iterations), from one
+    (errors, coverage) pair of curves a seed."""
+    errors, coverage = zip(*runs, strict=True)
+    return np.array(errors, dtype=float), np.array(coverage, dtype=float)
 
 
 def test_the_verdicts_say_on_which_engine_each_claim_holds():
     good = {
-        ("rope", "bullet", 0.0): [_history([9, 5], [0, 0.1])] * 2,
-        ("cloth", "bullet", 0.0): [_history([9, 2], [0.3, 0.95])] * 2,
-        ("cloth", "bullet", NOISE): [_history([9, 2], [0.3, 0.9]), _history([9, 10], [0.3, 0.2])],
-        ("rope", "mujoco", 0.0): [_history([9, 5], [0, 0.1]), _history([9, 9.5], [0, 0.0])],
-        ("cloth", "mujoco", 0.0): [_history([9, 2], [0.3, 0.95]), _history([9, 4], [0.3, 0.6])],
-        ("cloth", "mujoco", NOISE): [_history([9, 2], [0.3, 0.9])] * 2,
+        ("rope", "bullet", 0.0): _seeds(([9, 5], [0, 0.1]), ([9, 5], [0, 0.1])),
+        ("cloth", "bullet", 0.0): _seeds(([9, 2], [0.3, 0.95]), ([9, 2], [0.3, 0.95])),
+        ("cloth", "bullet", NOISE): _seeds(([9, 2], [0.3, 0.9]), ([9, 10], [0.3, 0.2])),
+        ("rope", "mujoco", 0.0): _seeds(([9, 5], [0, 0.1]), ([9, 9.5], [0, 0.0])),
+        ("cloth", "mujoco", 0.0): _seeds(([9, 2], [0.3, 0.95]), ([9, 4], [0.3, 0.6])),
+        ("cloth", "mujoco", NOISE): _seeds(([9, 2], [0.3, 0.9]), ([9, 2], [0.3, 0.9])),
     }
-    verdicts = claims(_curves(good))
+    verdicts = claims(good)
     assert verdicts["fig2", "bullet"][0] and not verdicts["fig2", "mujoco"][0]
     assert verdicts["fig5", "bullet"][0] and not verdicts["fig5", "mujoco"][0]
     assert verdicts["fig7", "bullet"][0] and not verdicts["fig7", "mujoco"][0]

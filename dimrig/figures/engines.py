@@ -109,11 +109,11 @@ def draw_ext4(out, quick, results):
         curves = {}
         for engine in ENGINES:
             group = histories[task, engine, noise]
-            values = np.stack([getattr(h, quantity) for h in group])
-            curves[engine] = 100 * values if quantity == "coverage" else values
             stem = data_stem(task, engine, noise)
             arrays[f"{stem}_errors"] = np.stack([h.errors for h in group])
             arrays[f"{stem}_coverage"] = np.stack([h.coverage for h in group])
+            values = arrays[f"{stem}_{quantity}"]
+            curves[engine] = 100 * values if quantity == "coverage" else values
             rows.append((task, engine, noise, group))
         median_band(ax, curves, lambda engine: engine, colors=["tab:blue", "tab:orange"])
         ylabel = "rho (m)" if quantity == "errors" else "table covered (%)"
