@@ -64,3 +64,33 @@ def replay_path(name):
     """Where a chapter writes its replay page `name`: beside the notebook when a person reads
     it (to open again later), in a fresh scratch folder when the tests run it."""
     return Path(tempfile.mkdtemp()) / name if test_mode() else Path(name)
+
+
+def needs(engine, cell, namespace):
+    """Run the code `cell` in `namespace` when `engine` ("bullet" or "mujoco") is installed;
+    otherwise print one line saying that the cell needs it, and run nothing. The cell magic
+    `%%needs ENGINE` of `%load_ext dimrig.notebook`, for a chapter whose cells need one engine
+    (chapter 12's arm is pybullet's). Returns whether the cell ran.
+
+    >>> needs("mujoco", "ran = True", space := {}), space["ran"]
+    (True, True)
+    """
+    from .worlds import ENGINES, installed
+
+    if not installed(engine):
+        print(
+            f"(not run: this cell needs {ENGINES[engine].title}, which is not installed here; "
+            f"pip install 'dimrig[{ENGINES[engine].extra}]')"
+        )
+        return False
+    exec(compile(cell, f"<cell needing {engine}>", "exec"), namespace)
+    return True
+
+
+def load_ipython_extension(ipython):
+    """`%load_ext dimrig.notebook`: the cell magic `%%needs ENGINE` (`needs`)."""
+
+    def needs_magic(line, cell):
+        needs(line.strip(), cell, ipython.user_ns)
+
+    ipython.register_magic_function(needs_magic, "cell", "needs")

@@ -14,6 +14,7 @@ The figures (`make figures`), the chapters and the grader use it.
 import ast
 import hashlib
 import importlib
+import inspect
 import json
 import os
 import pickle
@@ -33,7 +34,10 @@ PACKAGE = Path(__file__).resolve().parent  # dimrig
 
 @dataclass(frozen=True, eq=False)
 class Run:
-    """One call, `function(**kwargs)`, with `function` given as "module:name"."""
+    """One call, `function(**kwargs)`, with `function` given as "module:name". A run of a
+    function that takes `engine` (the experiments that build a 3D world) and is not given one
+    runs on the book's engine (`worlds.book_engine`), spelled out in its keywords when the Run
+    is made, so that its key says which engine computed it."""
 
     function: str
     kwargs: dict = field(default_factory=dict)
@@ -41,6 +45,10 @@ class Run:
     def __post_init__(self):
         if ":" not in self.function:
             raise ValueError(f"function must be 'module:name', got {self.function!r}")
+        if self.kwargs.get("engine") is None and "engine" in self._parameters():
+            from .worlds import book_engine
+
+            object.__setattr__(self, "kwargs", {**self.kwargs, "engine": book_engine()})
         try:
             json.dumps(self.kwargs, sort_keys=True)  # plain data, so that it can be hashed
         except TypeError as error:
@@ -60,9 +68,18 @@ class Run:
             "function": self.function,
             "kwargs": self.kwargs,
             "code": code_version(self.defined_in()),
-            "packages": {name: _version(name) for name in PACKAGES},
+            "packages": {name: package_version(name) for name in PACKAGES},
         }
         return hashlib.sha256(json.dumps(what, sort_keys=True).encode()).hexdigest()[:24]
+
+    def _parameters(self):
+        """The names of the function's parameters (none for a function that cannot be found:
+        the run then fails when it is called)."""
+        module, name = self.function.split(":")
+        try:
+            return inspect.signature(getattr(importlib.import_module(module), name)).parameters
+        except (ImportError, AttributeError, TypeError, ValueError):
+            return {}
 
     def defined_in(self):
         """The dotted name of the module that defines the function (a package may only
@@ -77,7 +94,8 @@ class Run:
 
 
 @cache  # asked for every key, and a package's metadata is read from disk each time
-def _version(package):
+def package_version(package):
+    """The installed version of `package`, or None where it is not installed."""
     try:
         return metadata.version(package)
     except metadata.PackageNotFoundError:

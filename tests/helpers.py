@@ -10,6 +10,33 @@ import numpy as np
 import pytest
 
 import dimrig
+import dimrig.worlds
+from dimrig.worlds import ENGINES, installed
+
+NO_PYBULLET = (
+    "pybullet is not installed (the extra `bullet`: a wheel for Python 3.10 and 3.11 on Linux "
+    "x86-64 only, which `make` installs where it exists)"
+)
+needs_bullet = pytest.mark.skipif(not installed("bullet"), reason=NO_PYBULLET)
+needs_mujoco = pytest.mark.skipif(not installed("mujoco"), reason="MuJoCo is not installed")
+
+
+def world_class(name):
+    """dimrig.worlds' class `name`, the test skipped where its engine is not installed."""
+    engine = next(e for e in ENGINES.values() if name in e.worlds.values())
+    if not installed(engine.name):
+        pytest.skip(NO_PYBULLET if engine.name == "bullet" else "MuJoCo is not installed")
+    return getattr(dimrig.worlds, name)
+
+
+def is_closed(world):
+    """Whether `world` has been closed: a closed world refuses to be read (its contract)."""
+    try:
+        world.gripper_poses()
+    except RuntimeError as error:
+        return "closed" in str(error)
+    return False
+
 
 CHROMIUM = shutil.which("chromium")
 needs_chromium = pytest.mark.skipif(

@@ -1,5 +1,9 @@
 """Grippers on an arm: the chained Jacobian, joint limits, the arm world and the winding."""
 
+import pytest
+
+pytest.importorskip("pybullet", reason="pybullet is not installed (the extra `bullet`)")
+
 import numpy as np
 import pytest
 

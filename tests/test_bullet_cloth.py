@@ -1,3 +1,6 @@
+import pytest
+
+pytest.importorskip("pybullet", reason="pybullet is not installed (the extra `bullet`)")
 import numpy as np
 import pybullet
 import pytest

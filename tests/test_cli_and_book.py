@@ -71,8 +71,9 @@ def test_a_figure_of_any_name_keeps_its_row(monkeypatch):
 
     extra = Figure("rope-curve", "a new figure", "a test", lambda quick: [], None)
     monkeypatch.setattr(cli, "FIGURES", [*cli.FIGURES, extra])
-    first = cli._index({"rope-curve": (["rope-curve.png"], "it shows this", "and differs")}, True)
-    assert "| rope-curve | a new figure | `rope-curve.png` | it shows this |" in first
+    made = {"rope-curve": (["rope-curve.png"], "it shows this", "and differs", "numpy 2")}
+    first = cli._index(made, True)
+    assert "| rope-curve | a new figure | `rope-curve.png` | it shows this | numpy 2 |" in first
     again = cli._index({}, True, previous=first)
     assert "`rope-curve.png` | it shows this" in again and "- **rope-curve**: and differs" in again
 

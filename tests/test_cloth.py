@@ -3,6 +3,7 @@ with the paper's claims asserted from quick runs."""
 
 import numpy as np
 import pytest
+from helpers import is_closed, needs_bullet
 
 import dimrig
 from dimrig import History
@@ -269,7 +270,7 @@ def test_the_widget_user_moves_its_gripper_and_the_robot_answers():
         user.done = False  # as if the fold went on: the robot let go, and the failure is shown
         plus_z.click()
         assert "ValueError: grasped[0] is empty" in status.value and "closed" in status.value
-        assert user.closed and world.client is None  # a failure closes the panel ...
+        assert user.closed and is_closed(world)  # a failure closes the panel ...
         assert all(b.disabled for b in buttons.values() if isinstance(b, Button))  # ... all
 
 
@@ -286,7 +287,7 @@ def test_the_widget_panel_closes_and_acts_no_more():
     buttons["robot: catch up"].click()
     assert len(user.history) == 20 and "rho" in status.value
     buttons["close"].click()
-    assert world.client is None and "closed" in status.value and "rho" not in status.value
+    assert is_closed(world) and "closed" in status.value and "rho" not in status.value
     assert all(b.disabled for b in buttons.values() if isinstance(b, Button))
     left = len(user.regrasps)
     for action in (user.regrasp, user.wait, lambda: user.press(0, np.zeros(6))):
@@ -298,6 +299,7 @@ def test_the_widget_panel_closes_and_acts_no_more():
     user.close()  # twice is harmless
 
 
+@needs_bullet
 def test_the_cloth_options_reach_the_world():
     """cloth_spreading passes the cloth's and the world's options on (PAPER_SCALE is built
     of them): a stiffer cloth sags less over the same few iterations, and a wrong option is
@@ -306,10 +308,10 @@ def test_the_cloth_options_reach_the_world():
 
     assert PAPER_SCALE["n"] == 45 and PAPER_SCALE["covered"] == 0.01
     assert PAPER_SCALE["cloth"]["stiffness"] == 120.0  # the world's options, apart
-    soft = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=5.0))
-    stiff = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=200.0))
+    soft = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=5.0), engine="bullet")
+    stiff = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=200.0), engine="bullet")
     assert stiff.stretch[-1] < soft.stretch[-1]
     with pytest.raises(ValueError, match="dt"):
-        cloth_spreading(n=6, iterations=1, cloth=dict(dt=-1.0))
+        cloth_spreading(n=6, iterations=1, cloth=dict(dt=-1.0), engine="bullet")
     with pytest.raises(ValueError, match="stiffness: the controller's parameters are"):
         cloth_spreading(n=6, iterations=1, stiffness=5.0)  # a world's option, not the controller's

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import needs_bullet
 
 from dimrig.figures.engines import ENGINES, NOISE, PANELS, claims, draw_ext4
 
@@ -29,6 +30,7 @@ def test_the_verdicts_say_on_which_engine_each_claim_holds():
     assert verdicts["fig2", "mujoco"][1] == "rho fell in 1 of 2 seeds"
 
 
+@needs_bullet
 def test_ext4_draws_both_engines_from_their_runs(tmp_path, monkeypatch):
     pytest.importorskip("mujoco")  # the optional extra, which `make` installs
     from dimrig.experiments import cloth_spreading, rope_winding

@@ -4,11 +4,12 @@
 
 import numpy as np
 import pytest
+from helpers import world_class
 
 import dimrig
 from dimrig.interfaces import Task
 from dimrig.params import PLANAR_WINDING, ROPE_WINDING
-from dimrig.worlds import BulletRope, PlanarRope
+from dimrig.worlds import PlanarRope
 
 
 class FollowCurve(Task):
@@ -38,7 +39,11 @@ def _arc(start, length, offset, depth):
 
 WORLDS = {
     "planar rope": (lambda: PlanarRope(n=20, length=0.5), PLANAR_WINDING, 40),
-    "bullet rope": (lambda: BulletRope(n=20, length=0.5, start=(0.0, 0.0)), ROPE_WINDING, 40),
+    "bullet rope": (
+        lambda: world_class("BulletRope")(n=20, length=0.5, start=(0.0, 0.0)),
+        ROPE_WINDING,
+        40,
+    ),
 }
 
 

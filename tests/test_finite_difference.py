@@ -1,5 +1,9 @@
 """The finite-difference Jacobian of Section IV.A, by restarting the world for each column."""
 
+import pytest
+
+pytest.importorskip("pybullet", reason="pybullet is not installed (the extra `bullet`)")
+
 import numpy as np
 
 from dimrig import Controller

@@ -3,7 +3,7 @@ has: worlds, tasks, Jacobian models, users and controllers."""
 
 import numpy as np
 import pytest
-from helpers import chain
+from helpers import chain, world_class
 
 import dimrig
 from dimrig import interfaces, models, tuning
@@ -14,23 +14,18 @@ from dimrig.params import ROPE_WINDING
 from dimrig.scenes import CYLINDER
 from dimrig.tasks import Coverage, Matching, Symmetry
 from dimrig.users import ScriptedUser, WidgetUser
-from dimrig.worlds import BulletCloth, BulletRope, PlanarRope, RigidWorld
-from dimrig.worlds.arm import ArmRope
+from dimrig.worlds import PlanarRope, RigidWorld, installed
 
-
-def _mujoco(name):
-    pytest.importorskip("mujoco")
-    return getattr(dimrig.worlds, name)
-
-
+# each engine an optional extra: its worlds skipped where it is not installed
 WORLDS = {
     "planar rope": lambda: PlanarRope(n=10, length=0.5, obstacles=[(0.2, 0.2, 0.05)]),
-    "bullet rope": lambda: BulletRope(n=10, length=0.25, cylinder=CYLINDER),
-    "bullet cloth": lambda: BulletCloth(n=5, size=0.2),
-    # the optional extra `mujoco`, which `make` installs: skipped without it
-    "mujoco rope": lambda: _mujoco("MujocoRope")(n=10, length=0.25, cylinder=CYLINDER),
-    "mujoco cloth": lambda: _mujoco("MujocoCloth")(n=5, size=0.2, table=(0.1, 0.1, 0.2, 0.2, 0.1)),
-    "arm rope": lambda: ArmRope(n=10, length=0.25, start=(0.3, 0.0)),
+    "bullet rope": lambda: world_class("BulletRope")(n=10, length=0.25, cylinder=CYLINDER),
+    "bullet cloth": lambda: world_class("BulletCloth")(n=5, size=0.2),
+    "mujoco rope": lambda: world_class("MujocoRope")(n=10, length=0.25, cylinder=CYLINDER),
+    "mujoco cloth": lambda: world_class("MujocoCloth")(
+        n=5, size=0.2, table=(0.1, 0.1, 0.2, 0.2, 0.1)
+    ),
+    "arm rope": lambda: world_class("ArmRope")(n=10, length=0.25, start=(0.3, 0.0)),
     "rigid": lambda: RigidWorld(chain(4, 0.3), np.eye(4), obstacles=[((0.0, 0.5, 0.0), 0.1)]),
 }
 
@@ -87,7 +82,7 @@ def test_every_world_keeps_the_world_contract(make):
         world.grasp(0, held)
         np.testing.assert_array_equal(world.grasped[0], held)
     with pytest.raises(RuntimeError, match="closed"):
-        world.sense_points() if not isinstance(world, BulletCloth) else world.gripper_poses()
+        world.sense_points() if type(world).__name__ != "BulletCloth" else world.gripper_poses()
 
 
 def test_the_rigid_world_moves_its_object_only_while_it_holds_it():
@@ -192,7 +187,9 @@ def test_every_user_and_controller_keeps_its_contract():
         assert isinstance(controller, Controlling)
         assert isinstance(WidgetUser(world, task, controller, folding_plan(6)), User)
         assert user.twists(world).shape == (1, 6)
-    with ArmRope(n=10, length=0.25, start=(0.3, 0.0)) as arm_world:
+    if not installed("bullet"):
+        return  # the arm is pybullet's alone
+    with world_class("ArmRope")(n=10, length=0.25, start=(0.3, 0.0)) as arm_world:
         arm = ArmController.for_world(arm_world, **ROPE_WINDING.options())
         assert isinstance(arm, Controlling) and tuple(arm.dofs) == tuple(arm_world.dofs)
         assert arm.grasped is arm.controller.grasped

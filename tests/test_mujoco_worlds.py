@@ -3,6 +3,7 @@ and blow-ups, by behaviour. The contract every world keeps is in test_interfaces
 
 import numpy as np
 import pytest
+from helpers import needs_bullet
 
 pytest.importorskip("mujoco")  # the optional extra, which `make` installs
 
@@ -128,6 +129,7 @@ def test_the_same_commands_give_the_same_points():
     np.testing.assert_array_equal(run(), run())
 
 
+@needs_bullet
 def test_an_experiment_runs_its_controller_unchanged_on_either_engine():
     """The rope lies where it lies on both engines, so the first state, the first rho and the
     first command are the same; from then on each engine's physics takes over."""

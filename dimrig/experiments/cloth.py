@@ -9,7 +9,7 @@ from ..params import CLOTH_SPREADING, COLLABORATIVE
 from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
 from ..users import ScriptedUser
-from ..worlds import BulletCloth, engine_world
+from ..worlds import book_engine, engine_world
 from .control import experiment_controller
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
@@ -26,6 +26,9 @@ PAPER_SCALE = dict(
     covered=0.01,
     cloth=dict(stiffness=120.0, dt=1.0 / 1440.0, steps_per_command=8, settle_steps=4),
 )  # the experiment's size and coverage radius, and (`cloth`) the world's options apart
+# The hanging cloth of Sections V.C and V.D on each engine (`collaborative_cloth` says why
+# pybullet's is stiffer and lighter than the spreading one; MuJoCo's edges keep their lengths)
+HANGING = {"bullet": dict(stiffness=100.0, mass=0.1), "mujoco": dict(mass=0.1)}
 SETTLE_SECONDS = 50 * 10 / 240  # simulated time to let the laid cloth drape: 15 x 15's 50 commands
 GRIPPER_RADIUS = 0.005
 
@@ -61,7 +64,7 @@ def cloth_spreading(
     converge=False,
     model=None,
     cloth=None,
-    engine="bullet",
+    engine=None,
     progress=None,
     **controller,
 ):
@@ -94,7 +97,8 @@ def cloth_spreading(
     `BulletCloth` (its mass, stiffness, and the world's dt, steps_per_command, settle_steps):
     `PAPER_SCALE` holds the paper's 45 x 45 cloth, `cloth_spreading(**PAPER_SCALE)`.
     `engine` is the simulator: "bullet" (`worlds.BulletCloth`) or "mujoco"
-    (`worlds.MujocoCloth`, whose options `cloth` then gives); the controller, the task and
+    (`worlds.MujocoCloth`, whose options `cloth` then gives), None the book's
+    (`worlds.book_engine`); the controller, the task and
     the loop are the same.
     The step clamp counts a radian of gripper rotation as `radian_length` metres, by default
     the paper's Bullet unit (`scenes.BULLET_UNIT`, 0.05 m: its clamp took one norm over Bullet
@@ -107,7 +111,7 @@ def cloth_spreading(
     task = Coverage(table_targets(), covered=covered)
     grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
     corner = (-CLOTH_SIZE / 2, -0.6)
-    with engine_world(engine, "cloth")(
+    with engine_world("cloth", engine)(
         n=n,
         size=CLOTH_SIZE,
         grasp=grasp,
@@ -162,7 +166,7 @@ def _corners(n):
     return 0, n * (n - 1), n - 1, n * n - 1
 
 
-def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, **controller):
+def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, engine=None, **controller):
     """The set-up of Sections V.C and V.D: (world, task, controller).
 
     A 0.5 m cloth of n x n nodes held flat in the air at its four corners, and left to
@@ -191,17 +195,18 @@ def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, **controller):
     not 0.2): hung from its corners, the default cloth sags by 19 % strain, far past
     lambda, and Algorithm 1 then fights the sag all the time (we measured the robot drifting
     6 cm off its mirror image in the second fold). Lying on the table, the stiffer cloth's
-    contacts go unstable in pybullet, so spreading keeps the default.
+    contacts go unstable in pybullet, so spreading keeps the default. `engine` is the
+    simulator, None the book's (`worlds.book_engine`); MuJoCo's cloth is as light (`HANGING`).
     """
     params = COLLABORATIVE.varied(**controller)
-    world = BulletCloth(
+    engine = engine or book_engine()
+    world = engine_world("cloth", engine)(
         n=n,
         size=CLOTH_SIZE,
         grasp=[corner_patch(n, corner, pinch) for corner in _corners(n)],
         corner=(-CLOTH_SIZE / 2, -CLOTH_SIZE / 2),
         height=height,
-        stiffness=100.0,
-        mass=0.1,
+        **HANGING[engine],
     )
     try:
         task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])
@@ -257,7 +262,16 @@ def folding_plan(n=14, height=0.8, size=CLOTH_SIZE, pause=40):
 
 
 def collaborative_folding(
-    *, user=None, iterations=2000, seed=0, n=14, pause=40, speed=0.003, progress=None, **cloth
+    *,
+    user=None,
+    iterations=2000,
+    seed=0,
+    n=14,
+    pause=40,
+    speed=0.003,
+    engine=None,
+    progress=None,
+    **cloth,
 ):
     """Fold a cloth twice with a user, by symmetry preservation (Section V.C).
 
@@ -271,7 +285,7 @@ def collaborative_folding(
     """
     if user is None:
         user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
-    world, task, controller = collaborative_cloth(n, **cloth)
+    world, task, controller = collaborative_cloth(n, engine=engine, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)
 
@@ -315,7 +329,7 @@ def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
 
 
 def stretching_compensation(
-    *, correction=True, iterations=2000, seed=0, n=14, progress=None, **cloth
+    *, correction=True, iterations=2000, seed=0, n=14, engine=None, progress=None, **cloth
 ):
     """The user pulls the cloth past what it allows (Section V.D, Fig. 8).
 
@@ -328,6 +342,6 @@ def stretching_compensation(
     whole plan takes about 200 iterations, a few seconds (`iterations` is only a bound).
     """
     user = ScriptedUser(stretching_plan(), speed=0.003)
-    world, task, controller = collaborative_cloth(n, correction=correction, **cloth)
+    world, task, controller = collaborative_cloth(n, correction=correction, engine=engine, **cloth)
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)

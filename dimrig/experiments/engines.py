@@ -40,7 +40,7 @@ def rope_probe(engine, seed=0, **rope):
     weight); `follow_k`, the rate of `follow_rate` for its end dragged 10 cm sideways in 3 mm
     steps (how far along the rope friction lets a pull reach); `drag_strain`, the largest
     strain of that drag. `rope` are the world's options."""
-    with engine_world(engine, "rope")(start=ROPE_START, seed=seed, **rope) as world:
+    with engine_world("rope", engine)(start=ROPE_START, seed=seed, **rope) as world:
         settle(world, 50)
         gaps = np.linalg.norm(np.diff(world.sense_points(), axis=0), axis=1)
         follow_k, strain = follow_rate(world, [0.0, 0.003, 0.0, 0.0, 0.0, 0.0], 33)
@@ -60,7 +60,7 @@ def cloth_probe(engine, n=15, seed=0, **cloth):
     without bending stiffness hangs straight down, 0.5 m); `follow_k`, lying on a table larger
     than itself, one corner dragged 5 cm sideways in 2 mm steps, the rate of `follow_rate`
     (how friction and shear spread a pull). `cloth` are the world's options."""
-    make = engine_world(engine, "cloth")
+    make = engine_world("cloth", engine)
     edges = _grid_edges(n)
     results = {}
     corners = [[n * (n - 1)], [n * n - 1]]

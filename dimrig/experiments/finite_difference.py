@@ -14,7 +14,7 @@ import numpy as np
 
 from ..params import CLOTH_SPREADING, ROPE_WINDING
 from ..scenes import ROPE_START
-from ..worlds import BulletCloth, BulletRope
+from ..worlds import engine_world
 from .control import experiment_controller
 
 
@@ -98,22 +98,30 @@ def prediction_errors(make_world, commands, command, sizes, controller):
     return {"fd": fd, "rigidity": rigidity, "cost": costs, "motion": motion}
 
 
-def rope_world():
-    """The rope of `rope_winding`, without its cylinder: a fresh one each call."""
-    return BulletRope(start=ROPE_START)
+def rope_world(engine=None):
+    """The rope of `rope_winding`, without its cylinder, on `engine` (None: the book's): a
+    fresh one each call."""
+    return engine_world("rope", engine)(start=ROPE_START)
 
 
-def cloth_world(n=10):
+def cloth_world(n=10, engine=None):
     """A cloth held at two corners in the air, as for `cloth_spreading` but smaller."""
-    return BulletCloth(n=n, size=0.5, grasp=[[n * (n - 1)], [n * n - 1]], height=0.6)
+    cloth = engine_world("cloth", engine)
+    return cloth(n=n, size=0.5, grasp=[[n * (n - 1)], [n * n - 1]], height=0.6)
 
 
-def finite_difference_study(which="rope", sizes=(1e-4, 1e-3, 3e-3, 1e-2, 3e-2), history=10, seed=0):
+def finite_difference_study(
+    which="rope", sizes=(1e-4, 1e-3, 3e-3, 1e-2, 3e-2), history=10, seed=0, engine=None
+):
     """Section IV.A's objection on the rope or the cloth: the state after `history` random
-    commands of 5 mm, and one more command to predict. Returns `prediction_errors`' dict
-    with the sizes, the k used and the cost per iteration of the diminishing-rigidity J."""
+    commands of 5 mm, and one more command to predict, on `engine` (None: the book's).
+    Returns `prediction_errors`' dict with the sizes, the k used and the cost per iteration
+    of the diminishing-rigidity J."""
     rng = np.random.default_rng(seed)
-    make_world = rope_world if which == "rope" else cloth_world
+
+    def make_world():
+        return rope_world(engine) if which == "rope" else cloth_world(engine=engine)
+
     with make_world() as world:
         G, dofs = len(world.grasped), np.asarray(world.dofs)
         # the experiments' J: the rope's translation only, the cloth's with its rotation columns

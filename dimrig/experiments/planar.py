@@ -2,11 +2,10 @@
 
 import numpy as np
 
-from .. import geodesic_distances, run
+from .. import geodesic_distances, run, worlds
 from ..params import PLANAR_WINDING
 from ..scenes import DISC, winding_targets
 from ..tasks import Coverage
-from ..worlds import PlanarRope
 from .control import experiment_controller
 
 
@@ -30,7 +29,7 @@ def planar_winding(
     `controller` (k=4.0, ...), and `model` names its Jacobian model (`experiments.control`;
     None, the paper's at rate k). 300 iterations by default. Returns the run's History.
     """
-    world = PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
+    world = worlds.PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
     task = Coverage(winding_targets(disc), covered=covered)
     robot = experiment_controller(world, PLANAR_WINDING.varied(**controller), model, seed=seed)
     return run(world, task, robot, iterations, noise=noise, seed=seed, progress=progress)
@@ -44,7 +43,7 @@ def rigidity_profile(twist, steps=8, **world_options):
     held node, |dp_i| / |dp_gripper|, and the (steps + 1, P, 3) points and (steps + 1, G, 4, 4)
     gripper poses along the way.
     """
-    world = PlanarRope(**world_options)
+    world = worlds.PlanarRope(**world_options)
     D = geodesic_distances(world.rest_points, world.edges)
     frames, poses = [world.sense_points()], [world.gripper_poses()]
     for _ in range(steps):

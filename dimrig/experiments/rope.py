@@ -15,7 +15,6 @@ from ..scenes import (
 )
 from ..tasks import Coverage
 from ..worlds import engine_world
-from ..worlds.arm import ArmRope
 from .control import experiment_controller
 
 
@@ -29,7 +28,7 @@ def rope_winding(
     covered=0.01,
     jitter=0.0,
     model=None,
-    engine="bullet",
+    engine=None,
     progress=None,
     **controller,
 ):
@@ -46,13 +45,13 @@ def rope_winding(
     (`experiments.control`: None, the paper's at rate k; "fit", "ucb1", "kalman" to tune k as
     the run goes; a learning model's spec, or a list of them for a bandit over models).
     `engine` is the simulator: "bullet" (`worlds.BulletRope`, the paper's) or "mujoco"
-    (`worlds.MujocoRope`); the controller, the task and the loop are the same. Returns the
-    run's History.
+    (`worlds.MujocoRope`), None the book's (`worlds.book_engine`); the controller, the task
+    and the loop are the same. Returns the run's History.
     """
     params = ROPE_WINDING.varied(**controller)
     cylinder = (*cylinder_center, cylinder_radius, CYLINDER_HEIGHT)
     task = Coverage(cylinder_targets(cylinder_center, cylinder_radius), covered=covered)
-    rope = engine_world(engine, "rope")
+    rope = engine_world("rope", engine)
     with rope(cylinder=cylinder, seed=seed, start=ROPE_START, jitter=jitter) as world:
         controller = experiment_controller(world, params, model, seed=seed)
         return run(world, task, controller, iterations, noise=noise, seed=seed, progress=progress)
@@ -91,7 +90,7 @@ def arm_winding(
     task = Coverage(cylinder_targets(), covered=0.01)
     own = world is None
     if own:
-        world = ArmRope(
+        world = engine_world("arm", "bullet")(
             cylinder=cylinder, seed=seed, start=ROPE_START, base=ARM_BASE if base is None else base
         )
     try:

@@ -59,6 +59,9 @@ class Figure:
     # from the results
     draw: object
     paper_scale: bool = False  # made by --paper-scale only (the 45 x 45 cloth), not by default
+    # the engines its runs need: None the book's (`worlds.book_engine`), () none (the planar
+    # rope's pymunk), or the engines it compares
+    engines: tuple | None = None
 
 
 FIGURES = [
@@ -68,6 +71,7 @@ FIGURES = [
         "experiments.rigidity_profile (chapter 1)",
         fig1_runs,
         draw_fig1,
+        engines=(),
     ),
     Figure(
         "fig2",
@@ -190,6 +194,7 @@ FIGURES = [
         "(chapter 14)",
         engine_runs,
         draw_ext4,
+        engines=("bullet", "mujoco"),
     ),
 ]
 

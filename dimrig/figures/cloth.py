@@ -18,7 +18,7 @@ from .figure_runs import (
     held,
     spreading_run,
 )
-from .output import bands, median_range, save
+from .output import bands, engine_title, median_range, save
 
 fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
 COVERS = 0.85  # a cloth covers the table, as the paper's did, when 85 % of its targets are
@@ -142,7 +142,7 @@ def draw_fig5(out, quick, results, *, stem="", covered=COVERED, seeds=SEEDS, eve
     torn = [np.sum(x > 1.0) for x in during]
     grippers_far = all(np.all(h.gripper_poses[-1, :, 1, 3] > TABLE_HALF / 2) for h in results)
     shows = (
-        f"pybullet cloth, {n} x {n} nodes, "
+        f"{engine_title()} cloth, {n} x {n} nodes, "
         + (
             f"{len(history)} iterations"
             if len({len(h) for h in results}) == 1

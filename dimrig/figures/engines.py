@@ -19,9 +19,9 @@ PROBED = {
 
 
 def on_engine(engine):
-    """The experiment's `engine` argument: none for Bullet, so that its runs are Figs. 2, 5
-    and 7's own (one cache entry each)."""
-    return {} if engine == "bullet" else {"engine": engine}
+    """The experiment's `engine` argument, spelled out whatever the book's engine: on
+    pybullet's, its runs are Figs. 2, 5 and 7's own (one cache entry each)."""
+    return {"engine": engine}
 
 
 def engine_runs(quick):

@@ -7,18 +7,20 @@ from pathlib import Path
 
 from ..notebook import PROJECT, test_mode
 from ..runs import cached, for_chapter
+from ..worlds import ENGINES, book_engine
 
 
 @dataclass(frozen=True)
 class FigureFiles:
     """Where a chapter finds a figure's picture, data (npz) and table (csv; None for a
-    figure without one), and the index's sentence on what it shows (None when read from
-    figures/, whose index already says it)."""
+    figure without one), the index's sentence on what it shows (None when read from
+    figures/, whose index already says it), and the engine whose runs made it."""
 
     picture: Path
     data: Path | None
     table: Path | None
     shows: str | None
+    engine: str = "bullet"
 
 
 def figure_for_chapter(name, stem, recompute=False):
@@ -28,6 +30,9 @@ def figure_for_chapter(name, stem, recompute=False):
     `recompute` is True, the figure is drawn anew from them into .cache/chapter-figures/,
     the missing runs computed on every core. Otherwise, and always in the tests, it is the
     committed figure in figures/, and the chapter says so: a reader's first run takes seconds.
+    The committed figures are pybullet's; for a chapter on another engine, the figure that
+    `make figures` wrote for that engine (figures/<engine>/) when there is one, and otherwise
+    pybullet's, saying so.
 
     >>> figure_for_chapter("fig99", "fig99-nothing")
     Traceback (most recent call last):
@@ -43,14 +48,25 @@ def figure_for_chapter(name, stem, recompute=False):
     named = figure.runs(False)
     runs = list(named.values())
     shows = None
+    engine = book_engine() if figure.engines is None else "bullet"
     if test_mode() or not (recompute or cached(runs)):
-        folder = PROJECT / "figures"
+        own = PROJECT / "figures" / engine
+        made_on = engine if (own / f"{stem}.png").exists() else "bullet"
+        folder = PROJECT / "figures" / ("" if made_on == "bullet" else engine)
+        title = ENGINES[made_on].title
         if not test_mode():
             print(
-                f"{name} as `make figures` committed it ({folder.name}/{stem}.*): its "
-                f"{len(runs)} runs are not all in this machine's cache. Set recompute = True to "
-                "compute them here (minutes, on every core), or run `make figures`."
+                f"{name} as `make figures` made it on {title} "
+                f"({folder.relative_to(PROJECT)}/{stem}.*): its {len(runs)} runs are not all "
+                f"in this machine's cache. Set recompute = True to compute them here (minutes, "
+                "on every core), or run `make figures`."
             )
+        if made_on != engine:
+            print(
+                f"This figure was made on {title}, not on {ENGINES[engine].title}, this "
+                f"chapter's engine: its numbers are {title}'s."
+            )
+        engine = made_on
     else:
         folder = PROJECT / ".cache" / "chapter-figures" / name
         folder.mkdir(parents=True, exist_ok=True)
@@ -67,4 +83,5 @@ def figure_for_chapter(name, stem, recompute=False):
         files[".npz"] if files[".npz"].exists() else None,
         files[".csv"] if files[".csv"].exists() else None,
         shows,
+        engine,
     )

@@ -4,6 +4,14 @@ the index's sentences (medians over seeds, with their range)."""
 import numpy as np
 
 
+def engine_title():
+    """The name of the engine the book's runs are on ("pybullet", "MuJoCo"), for the index's
+    sentences: a figure is drawn from the runs of the engine that made them."""
+    from ..worlds import ENGINES, book_engine
+
+    return ENGINES[book_engine()].title
+
+
 def save(fig, path, dpi=110):
     """Write the matplotlib figure `fig` to `path` and close it; returns `path`."""
     import matplotlib.pyplot as plt

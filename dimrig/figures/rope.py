@@ -6,7 +6,7 @@ import numpy as np
 from ..params import ROPE_WINDING
 from ..scenes import CYLINDER, FLOOR, ROPE_RADIUS, cylinder_targets
 from .figure_runs import SEEDS, by_value, every_seed, rope_run
-from .output import bands, listed, median_range, save
+from .output import bands, engine_title, listed, median_range, save
 
 fig2_runs = every_seed(rope_run)  # the same runs as Fig. 4's 0 mm
 
@@ -37,7 +37,8 @@ def draw_fig2(out, quick, results):
     covered = [h.coverage[-1] for h in results]
     clearance = min(cylinder_clearance(h).min() for h in results)
     shows = (
-        f"pybullet rope, k = 10 /m, {T} iterations, median (range) over {len(results)} seeds: "
+        f"{engine_title()} rope, k = 10 /m, {T} iterations, median (range) over "
+        f"{len(results)} seeds: "
         f"rho from {median_range(start, 0)} to {median_range(end)} m, "
         f"{median_range(covered, 1, 100)} % of the targets covered at the end; the gripper at "
         f"least {1000 * clearance:.1f} mm from the cylinder in every seed (snapshots and "

@@ -3,15 +3,215 @@
 Each world meets `dimrig.interfaces.World`: rest_points, edges, grasped, dofs,
 sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indices),
 release(g) and close(), in a `with` block too. `RigidWorld` needs no simulator: it is the
-template a new world copies. The rope and the cloth run on two engines: pybullet
-(`BulletRope`, `BulletCloth`) and, with the `mujoco` extra, MuJoCo (`MujocoRope`,
-`MujocoCloth`). Only this package and the visualisation import a simulator or a
-viewer.
+template a new world copies. `PlanarRope` runs on pymunk; the rope and the cloth run on two
+engines, pybullet (`BulletRope`, `BulletCloth`, and the arm's `ArmRope`) and MuJoCo
+(`MujocoRope`, `MujocoCloth`), each an optional extra. A world is imported when it is first
+asked for, so that nothing imports a simulator it does not use, and a world whose engine is
+missing says which extra to install (`EngineMissing`).
+
+The book's engine is chosen in one place, `book_engine()`: the environment variable
+DIMRIG_ENGINE ("bullet" or "mujoco") when set (`use_engine` sets it from Python), else pybullet
+where it is installed, else MuJoCo. `engine_world(kind)` is that engine's world of a kind.
 """
 
 import ctypes
 import os
 import sys
+from dataclasses import dataclass
+from importlib.util import find_spec
+
+from ..interfaces import SimulationError
+
+ENVIRONMENT = "DIMRIG_ENGINE"  # the book's engine, for every chapter and experiment
+
+
+@dataclass(frozen=True)
+class Engine:
+    """A physics engine the 3D worlds run on: its name in `engine=` and DIMRIG_ENGINE, what
+    it is called, the module it needs, the extra that installs it, and its worlds by kind."""
+
+    name: str
+    title: str
+    package: str
+    extra: str
+    worlds: dict  # kind ("rope", "cloth", "arm") -> the world's class name
+
+
+ENGINES = {
+    "bullet": Engine(
+        "bullet",
+        "pybullet",
+        "pybullet",
+        "bullet",
+        {"rope": "BulletRope", "cloth": "BulletCloth", "arm": "ArmRope"},
+    ),
+    "mujoco": Engine(
+        "mujoco", "MuJoCo", "mujoco", "mujoco", {"rope": "MujocoRope", "cloth": "MujocoCloth"}
+    ),
+}
+# What each engine's wheels cover, for the message of a missing one (asked of the registry
+# for pybullet 3.2.7 and MuJoCo 4.2; README.md has the whole matrix)
+WHEELS = {
+    "bullet": "wheels for Python 3.10 and 3.11 on Linux x86-64 only; elsewhere pip compiles "
+    "it, which needs a C++ compiler",
+    "mujoco": "wheels for Linux, macOS and Windows",
+}
+KINDS = ("rope", "cloth", "arm")
+# the world classes that need no engine of ENGINES: class name -> the package it needs
+OTHER_WORLDS = {"PlanarRope": ("pymunk", "planar"), "RigidWorld": (None, None)}
+
+__all__ = [
+    "ENGINES",
+    "ArmRope",
+    "BulletCloth",
+    "BulletRope",
+    "EngineMissing",
+    "MujocoCloth",
+    "MujocoRope",
+    "PlanarRope",
+    "RigidWorld",
+    "SimulationError",
+    "book_engine",
+    "engine_line",
+    "engine_world",
+    "installed",
+    "use_engine",
+]
+
+
+class EngineMissing(ImportError):
+    """A world asked of an engine (or a package) that is not installed here."""
+
+
+def installed(engine):
+    """Whether `engine`'s package imports here (looked up, not imported).
+
+    >>> installed("no such engine")
+    Traceback (most recent call last):
+    ...
+    ValueError: engine must be one of ['bullet', 'mujoco'], got 'no such engine'
+    """
+    return find_spec(_engine(engine).package) is not None
+
+
+def _engine(name):
+    if name not in ENGINES:
+        raise ValueError(f"engine must be one of {list(ENGINES)}, got {name!r}")
+    return ENGINES[name]
+
+
+def book_engine():
+    """The engine the book's 3D worlds run on: DIMRIG_ENGINE when it is set, else "bullet"
+    where pybullet is installed, else "mujoco" (even if MuJoCo is missing too: a world then
+    says what to install)."""
+    chosen = os.environ.get(ENVIRONMENT, "").strip()
+    if chosen:
+        if chosen not in ENGINES:
+            raise ValueError(
+                f"{ENVIRONMENT} must be one of {list(ENGINES)} (or unset, for pybullet where it "
+                f"is installed and MuJoCo otherwise), got {chosen!r}"
+            )
+        return chosen
+    return "bullet" if installed("bullet") else "mujoco"
+
+
+def use_engine(engine):
+    """Run the book's 3D worlds on `engine` ("bullet" or "mujoco") from now on, in this process
+    and the processes it starts: Python's way of setting DIMRIG_ENGINE. Returns the engine."""
+    _engine(engine)
+    os.environ[ENVIRONMENT] = engine
+    return engine
+
+
+def engine_line(engine=None):
+    """One sentence for a chapter's first output: which engine its 3D worlds run on, and how
+    to choose the other."""
+    engine = _engine(engine or book_engine())
+    others = [e for e in ENGINES.values() if e.name != engine.name]
+    how = "; ".join(
+        f"{ENVIRONMENT}={e.name} for {e.title}"
+        + ("" if installed(e.name) else f" (not installed here: pip install 'dimrig[{e.extra}]')")
+        for e in others
+    )
+    source = "chosen by " + ENVIRONMENT if os.environ.get(ENVIRONMENT) else "the default"
+    state = "" if installed(engine.name) else f", not installed here: {WHEELS[engine.name]}"
+    return f"This chapter's 3D worlds run on {engine.title} ({source}{state}; {how})."
+
+
+def engine_world(kind, engine=None):
+    """The world class of `engine` for `kind` ("rope", "cloth" or "arm"); `engine` None is the
+    book's (`book_engine`). The engines' worlds of one kind take the same arguments for the
+    same scene.
+
+    >>> engine_world("rope", "mujoco").__name__
+    'MujocoRope'
+    >>> engine_world("arm", "mujoco")
+    Traceback (most recent call last):
+    ...
+    ValueError: the arm runs on pybullet only (its KUKA iiwa is pybullet's model), not on MuJoCo
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {list(KINDS)}, got {kind!r}")
+    engine = _engine(engine or book_engine())
+    if kind not in engine.worlds:
+        has = [e.title for e in ENGINES.values() if kind in e.worlds]
+        why = " (its KUKA iiwa is pybullet's model)" if kind == "arm" else ""
+        raise ValueError(f"the {kind} runs on {' and '.join(has)} only{why}, not on {engine.title}")
+    return _world_class(engine.worlds[kind])
+
+
+def _missing(name, package, extra):
+    """The error for world `name` when `package` is not installed."""
+    engine = next((e for e in ENGINES.values() if e.package == package), None)
+    what = f"{name} needs {package}, which is not installed here: pip install 'dimrig[{extra}]'"
+    if engine is None:
+        return EngineMissing(what + " (or '.[" + extra + "]' in a clone of the project)")
+    others = [e for e in ENGINES.values() if e is not engine and installed(e.name)]
+    kinds = [k for k, cls in engine.worlds.items() if cls == name]
+    offer = ""
+    for other in others:
+        if kinds and kinds[0] in other.worlds:
+            offer = (
+                f". {other.title} is installed and runs the same {kinds[0]}: "
+                f"engine={other.name!r}, or {ENVIRONMENT}={other.name} for the whole book"
+            )
+    if not others:
+        offer = f". MuJoCo has {WHEELS['mujoco']}: pip install 'dimrig[mujoco]'"
+    return EngineMissing(f"{what} ({package} has {WHEELS[engine.name]}){offer}")
+
+
+def _requires(name):
+    """(package, extra) that world class `name` needs."""
+    if name in OTHER_WORLDS:
+        return OTHER_WORLDS[name]
+    engine = next(e for e in ENGINES.values() if name in e.worlds.values())
+    return engine.package, engine.extra
+
+
+def _world_class(name):
+    """Import and return world class `name`, or raise EngineMissing. Each import is written
+    out, so that a run's cache key (`dimrig.runs` follows import statements) covers the code
+    of every world an experiment may build."""
+    package, extra = _requires(name)
+    if package is not None and find_spec(package) is None:
+        raise _missing(name, package, extra)
+    if package == "pybullet":
+        _import_pybullet_quietly()
+    if name == "BulletRope":
+        from .rope import BulletRope as world
+    elif name == "BulletCloth":
+        from .cloth import BulletCloth as world
+    elif name == "ArmRope":
+        from .arm import ArmRope as world
+    elif name == "MujocoRope":
+        from .mujoco_rope import MujocoRope as world
+    elif name == "MujocoCloth":
+        from .mujoco_cloth import MujocoCloth as world
+    elif name == "PlanarRope":
+        from .planar import PlanarRope as world
+    else:
+        from .rigid import RigidWorld as world
+    return world
 
 
 def _import_pybullet_quietly():
@@ -32,57 +232,8 @@ def _import_pybullet_quietly():
         os.close(nowhere)
 
 
-_import_pybullet_quietly()
-
-from ..interfaces import SimulationError  # noqa: E402
-from .cloth import BulletCloth  # noqa: E402
-from .planar import PlanarRope  # noqa: E402
-from .rigid import RigidWorld  # noqa: E402
-from .rope import BulletRope  # noqa: E402
-
-# MuJoCo's worlds are the optional extra `mujoco`: imported when asked for
-OPTIONAL = ("MujocoCloth", "MujocoRope")
-# The worlds of each engine by what they hold: the experiments' `engine`
-ENGINES = {
-    "bullet": {"rope": "BulletRope", "cloth": "BulletCloth"},
-    "mujoco": {"rope": "MujocoRope", "cloth": "MujocoCloth"},
-}
-
-__all__ = [
-    "BulletCloth",
-    "BulletRope",
-    "PlanarRope",
-    "RigidWorld",
-    "SimulationError",
-    "engine_world",
-]
-
-
-def engine_world(engine, kind):
-    """The world class of `engine` ("bullet" or "mujoco") for `kind` ("rope" or "cloth"):
-    the two engines' rope and cloth take the same arguments for the same scene.
-
-    >>> engine_world("bullet", "rope").__name__
-    'BulletRope'
-    """
-    if engine not in ENGINES:
-        raise ValueError(f"engine must be one of {list(ENGINES)}, got {engine!r}")
-    if kind not in ENGINES[engine]:
-        raise ValueError(f"kind must be one of {list(ENGINES[engine])}, got {kind!r}")
-    return getattr(sys.modules[__name__], ENGINES[engine][kind])  # MuJoCo's: imported now
-
-
 def __getattr__(name):
-    if name not in OPTIONAL:
+    worlds = {cls for e in ENGINES.values() for cls in e.worlds.values()} | set(OTHER_WORLDS)
+    if name not in worlds:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    try:
-        import mujoco  # noqa: F401
-    except ImportError:
-        raise ImportError(
-            f"{name} needs MuJoCo, the optional extra: pip install '.[mujoco]'"
-        ) from None
-    # imported by name, so that a run's cache key, which follows import statements
-    # (`dimrig.runs`), covers the MuJoCo worlds' code
-    from . import mujoco_cloth, mujoco_rope
-
-    return getattr(mujoco_cloth if name == "MujocoCloth" else mujoco_rope, name)
+    return _world_class(name)
