@@ -12,7 +12,12 @@ EXTRAS := sim,viz,book,dev,dask,site
 PYBULLET ?= wheel
 BULLET := 'pybullet>=3.2.7'
 
-.PHONY: figures figures-paper-scale test book site lint bench clean pybullet
+# `make check`: the fast lane (under 2 minutes): the paper's core, the contracts every world,
+# task, model and user keeps, the run keys, the exercises and every docstring's example
+CHECK := $(addprefix tests/test_,jacobian kinematics solve stretching avoidance controller \
+	params bad_input interfaces tasks_and_loop runs exercises exercise_bank_a exercise_bank_b)
+
+.PHONY: figures figures-paper-scale test check book site lint bench clean pybullet
 
 figures: $(INSTALLED)
 	$(PY) -m dimrig figures
@@ -22,6 +27,9 @@ figures-paper-scale: $(INSTALLED)
 
 test: $(INSTALLED)
 	$(PY) -m pytest
+
+check: $(INSTALLED)
+	$(PY) -m pytest $(addsuffix .py,$(CHECK)) dimrig
 
 book: $(INSTALLED)
 	$(VENV)/bin/jupyter lab book/

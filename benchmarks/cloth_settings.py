@@ -81,7 +81,9 @@ def measure(name, iterations, settle=None):
     experiment.settle_commands = settle_commands
     world = dict(SETTINGS[name])  # the world's options, and perhaps the clamp's radian
     clamp = {"radian_length": world.pop("radian_length")} if "radian_length" in world else {}
-    options = dict(PAPER_SCALE, cloth={**PAPER_SCALE["cloth"], **world}, **clamp)
+    options = dict(
+        PAPER_SCALE, world_options={**PAPER_SCALE["world_options"], **world}, params=clamp
+    )
     start = time.perf_counter()
     try:
         history = cloth_spreading(iterations=iterations, seed=0, jitter=JITTER, **options)

@@ -19,6 +19,7 @@ from scipy.spatial.distance import pdist, squareform
 
 import dimrig
 from dimrig import reference
+from dimrig.params import ControllerParams
 
 
 def cloth_case(n, pull, grow=1.0):
@@ -91,7 +92,7 @@ def measure(name, P, case, repeats, literal_repeats, rng):
     D = dimrig.geodesic_distances(rest)
     desired = rng.normal(scale=0.01, size=points.shape)
     closest = [(pose[:3, 3], pose[:3, 3] - [0.0, 0.0, 0.05]) for pose in poses]
-    controller = dimrig.Controller(D, grasped, rotation=rotation, **params)
+    controller = dimrig.Controller(D, grasped, ControllerParams(**params, rotation=rotation))
 
     def fast():
         return controller.step(points, poses, desired, closest)

@@ -42,12 +42,12 @@ def cases(sizes):
 
     yield "rope (50 capsules)", rope_winding, {engine: {"engine": engine} for engine in ENGINES}
     for n in sizes:
-        bullet = dict(PAPER_SCALE["cloth"]) if n >= 30 else {}
+        bullet = dict(PAPER_SCALE["world_options"]) if n >= 30 else {}
         yield (
             f"cloth {n} x {n}",
             cloth_spreading,
             {
-                "bullet": {"n": n, "cloth": bullet},
+                "bullet": {"n": n, "world_options": bullet},
                 "mujoco": {"n": n, "engine": "mujoco"},
             },
         )

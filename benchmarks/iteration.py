@@ -34,7 +34,7 @@ from dimrig.experiments.cloth import (
 from dimrig.params import CLOTH_SPREADING, ROPE_WINDING
 from dimrig.scenes import CYLINDER, ROPE_START, TABLE, TABLE_TOP, cylinder_targets, table_targets
 from dimrig.tasks import Coverage
-from dimrig.worlds import BulletCloth, BulletRope
+from dimrig.worlds import BulletCloth, BulletRope, open_world
 
 
 class Timed:
@@ -61,7 +61,8 @@ class Timed:
 # --paper-scale's settings before the study of benchmarks/cloth_settings.py: springs 120, time
 # step 1/720 s, 12 + 18 sub-steps a command, face contact
 PAPER_SCALE_BEFORE = dict(
-    PAPER_SCALE, cloth=dict(stiffness=120.0, dt=1 / 720, steps_per_command=12, settle_steps=18)
+    PAPER_SCALE,
+    world_options=dict(stiffness=120.0, dt=1 / 720, steps_per_command=12, settle_steps=18),
 )
 
 WORLD = {
@@ -72,18 +73,19 @@ WORLD = {
 }
 
 
-def cloth(n, covered=COVERED, cloth=None):
-    """The spreading cloth of n x n nodes; `cloth`, the world's options, go to BulletCloth
-    (PAPER_SCALE's)."""
+def cloth(n, covered=COVERED, world_options=None):
+    """The spreading cloth of n x n nodes; `world_options`, the world's options, go to
+    BulletCloth (PAPER_SCALE's)."""
     grasp = [corner_patch(n, corner, 2) for corner in (n * (n - 1), n * n - 1)]
-    world = BulletCloth(
+    world = open_world(
+        BulletCloth,
+        world_options,
         n=n,
         size=CLOTH_SIZE,
         grasp=grasp,
         table=TABLE,
         corner=(-CLOTH_SIZE / 2, -0.6),
         height=TABLE_TOP + 0.03,
-        **(cloth or {}),
     )
     settle(world, settle_commands(world))
     controller = Controller.for_world(world, CLOTH_SPREADING)

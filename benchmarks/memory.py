@@ -23,14 +23,14 @@ def one(n):
     from scipy.spatial.distance import cdist
 
     import dimrig
+    from dimrig.params import ControllerParams
     from dimrig.scenes import flat_grid
 
     rest = flat_grid(n, 0.5)
     D = cdist(rest, rest)
     grasped = [np.array([0, 1, n, n + 1]), np.array([n - 1, n - 2, 2 * n - 1, 2 * n - 2])]
-    controller = dimrig.Controller(
-        D, grasped, k=14.0, lam=0.005, beta=2000.0, alpha=0.005, rotation_scale=50.0
-    )
+    params = ControllerParams(k=14.0, lam=0.005, beta=2000.0, alpha=0.005, rotation_scale=50.0)
+    controller = dimrig.Controller(D, grasped, params)
     built = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     limits = controller.stretch_limits
     held = sum(a.nbytes for a in vars(limits).values() if isinstance(a, np.ndarray))

@@ -18,6 +18,7 @@ from controller_step import cloth_case, median_seconds, rope_case
 
 import dimrig
 from dimrig.experiments.control import model_from_spec, model_name
+from dimrig.params import ControllerParams
 
 SPECS = [
     "rigidity",
@@ -32,16 +33,16 @@ def time_case(name, case, repeats, rng):
     """The table's rows for one state: each model's step and observe, the paper's beside."""
     rest, grasped, points, poses, params, rotation = case
     D = dimrig.geodesic_distances(rest)
-    options = {key: value for key, value in params.items() if key != "k"}
     desired = 0.01 * np.tile([0.0, 0.0, 1.0], (len(points), 1))
     closest = [(pose[:3, 3], pose[:3, 3] + [0.05, 0, 0]) for pose in poses]
-    paper = dimrig.Controller(D, grasped, k=params["k"], rotation=rotation, **options)
+    paper = dimrig.Controller(D, grasped, ControllerParams(**params, rotation=rotation))
     baseline = median_seconds(partial(paper.step, points, poses, desired, closest), repeats)
     rows = []
     for spec in SPECS:
         model = model_from_spec(spec, paper.model)
-        shaping = {key: value for key, value in options.items() if key != "rotation_scale"}
-        controller = dimrig.Controller(D, grasped, model=model, rotation=rotation, **shaping)
+        # the rotation columns' scale is the model's own (a Controller refuses a second one)
+        shaping = paper.params.varied(rotation_scale=1.0)
+        controller = dimrig.Controller(D, grasped, shaping, model=model)
         moves = [
             (
                 rng.normal(0.0, 0.003, (len(grasped), 6)),

@@ -11,18 +11,19 @@ import numpy as np
 
 from . import _checks
 from .avoidance import blend_avoidance
-from .controller import Controller
 from .interfaces import JOINTS, Controlling
-from .jacobian import geodesic_distances, point_jacobian_unchecked
+from .jacobian import point_jacobian_unchecked
 from .solve import apply_pseudo_inverse
 
 
 class ArmController(Controlling):
     """Joint steps for an arm holding the object with one gripper.
 
-    `controller` is a `Controller` for the object (its D, grasp, k, lam, beta, alpha and
-    options); `arm_jacobian()` -> (6, n) the gripper's twist per joint velocity,
-    `joints()` -> (n,) the joint angles, `limits` (n, 2) their bounds. Each step solves the
+    `controller` is a `Controller` for the object (its D, grasp and parameters: for an arm
+    world, `Controller.for_world(world, params)`); `arm_jacobian()` -> (6, n) the gripper's
+    twist per joint velocity, `joints()` -> (n,) the joint angles, `limits` (n, 2) their
+    bounds, which an arm world provides (`worlds.arm.ArmRope`: `experiments.arm_winding`
+    passes its `arm_jacobian`, `joints`, `limits` and `max_joint_step`). Each step solves the
     chained Eq. 10 over the joints that can still move: a joint at a limit that the solution
     would push further is held still and the rest solved again. Then Eqs. 11-13 in joint
     space, with the controller's `push` (the length of Algorithm 2's repulsion), and the
@@ -42,22 +43,6 @@ class ArmController(Controlling):
         if self.limits.ndim != 2 or self.limits.shape[1] != 2:
             raise ValueError(f"limits must be (n, 2) bounds, got shape {self.limits.shape}")
         self.max_joint_step = _checks.positive(max_joint_step, "max_joint_step")
-
-    @classmethod
-    def for_world(cls, world, params=None, **options):
-        """An ArmController for an arm world (`worlds.arm.ArmRope`): the object's Controller
-        from its natural shape and grasp, with the keywords of `params` (a
-        `params.ControllerParams`) and `options` (k, lam, beta, alpha, rotation, ...), and
-        the arm's own kinematics and joint step from the world."""
-        D = geodesic_distances(world.rest_points, world.edges)
-        keywords = ({} if params is None else params.options()) | options
-        return cls(
-            Controller(D, world.grasped, **keywords),
-            world.arm_jacobian,
-            world.joints,
-            world.limits,
-            world.max_joint_step,
-        )
 
     # what run() reads of a controller
     n_grippers = 1
@@ -98,11 +83,8 @@ class ArmController(Controlling):
         J_arm_full = np.asarray(self.arm_jacobian(), dtype=float)
         J_arm = J_arm_full[moving]
         J = object_controller.jacobian_unchecked(points, gripper_poses)[:, moving] @ J_arm
-        correction = (
-            object_controller.stretch_limits.correction(points)
-            if object_controller.correction
-            else 0
-        )
+        params = object_controller.params
+        correction = object_controller.stretch_limits.correction(points) if params.correction else 0
         target = (desired + correction).ravel()
         angles = np.asarray(self.joints(), dtype=float)
         thetadot = self._within_limits(J, target, angles)
@@ -116,14 +98,14 @@ class ArmController(Controlling):
                 thetadot,
                 J_p,
                 p_gripper - p_obstacle,
-                object_controller.beta,
-                object_controller.push,
+                params.beta,
+                params.push,
             )
             thetadot[self._pushing(thetadot, angles)] = 0.0
 
         gripper_step = np.linalg.norm(J_arm @ thetadot)
-        if gripper_step > object_controller.alpha:
-            thetadot *= object_controller.alpha / gripper_step
+        if gripper_step > params.alpha:
+            thetadot *= params.alpha / gripper_step
         largest = np.abs(thetadot).max()
         if largest > self.max_joint_step:
             thetadot *= self.max_joint_step / largest

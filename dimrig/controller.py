@@ -3,10 +3,11 @@
 import numpy as np
 
 from . import _checks
-from .avoidance import PUSHES, avoid_obstacle_unchecked
-from .interfaces import Controlling, JacobianModel
+from .avoidance import avoid_obstacle_unchecked
+from .interfaces import JOINTS, Controlling, JacobianModel
 from .jacobian import geodesic_distances
 from .models import DiminishingRigidity
+from .params import ControllerParams
 from .solve import apply_pseudo_inverse, clamp_step_unchecked
 from .stretching import StretchLimits
 
@@ -15,107 +16,75 @@ class Controller(Controlling):
     """Algorithm 3's body: the gripper twists that move the points along `desired`.
 
     D is the (P, P) matrix of natural-state geodesic distances, `grasped` one index array per
-    gripper. k is the rigidity rate (Eq. 4, per metre) of the paper's Jacobian; `model`, a
-    Jacobian model (`dimrig.models`, `dimrig.tuning`: its `jacobian` is J~, and `dimrig.run`
-    tells it every move), drives in its place if given (k is then not needed, and unused). lam
-    is the stretching tolerance (Algorithm 1, metres), beta the avoidance rate (Eq. 12, per
-    metre), alpha the largest step (Algorithm 3, line 16). `rotation`, `rotation_scale` and
-    `lever` are passed to the Jacobian (Eqs. 5-8). `dofs` names the twist components the
-    grippers can move (a planar world's (0, 1, 5)): Eq. 9 is solved over those columns of J
-    alone and the other components of the command are zero. `push` is how long Algorithm 2's
-    repulsion is: "speed" (the default, scale-free) or "unit" (as printed; see
-    `avoid_obstacle`). `correction=False` leaves Algorithm 1 out (Eq. 9 instead of Eq. 10), for
-    the comparison of Section V.D. `radian_length` is the length, in metres, that a radian of
-    rotation counts as in the step clamp (`clamp_step`): 1 takes the norm over metres and
-    radians as printed; the paper's clamp, in its Bullet units of 5 cm, counted a radian as 0.05
-    m (`scenes.BULLET_UNIT`).
+    gripper, `params` the controller's parameters (`params.ControllerParams`, which says what
+    each is; `params.ROPE_WINDING` and the other presets are the paper's experiments'). The
+    Jacobian is the paper's at rate params.k (Eqs. 5-8), unless `model` is given: a Jacobian
+    model (`dimrig.models`, `dimrig.tuning`: its `jacobian` is J~, and `dimrig.run` tells it
+    every move) that drives in its place. `dofs` names the twist components the grippers can
+    move (a planar world's (0, 1, 5)): Eq. 9 is solved over those columns of J alone and the
+    other components of the command are zero.
 
     >>> from dimrig import geodesic_distances
+    >>> from dimrig.params import ControllerParams
     >>> rest = np.c_[np.linspace(0, 1, 5), np.zeros(5), np.zeros(5)]
-    >>> controller = Controller(geodesic_distances(rest), [[0]], k=1.0, lam=0.01,
-    ...                         beta=10.0, alpha=0.01, rotation=False)
+    >>> params = ControllerParams(k=1.0, lam=0.01, beta=10.0, alpha=0.01, rotation=False)
+    >>> controller = Controller(geodesic_distances(rest), [[0]], params)
     >>> pose = np.eye(4)
     >>> qdot = controller.step(rest, pose[None], desired=np.tile([0, 1.0, 0], (5, 1)))
     >>> np.round(qdot, 6)[0].tolist()         # the whole rope asked to go +y: so does the gripper
     [0.0, 0.01, 0.0, 0.0, 0.0, 0.0]
     """
 
-    def __init__(
-        self,
-        D,
-        grasped,
-        *,
-        k=None,
-        lam,
-        beta,
-        alpha,
-        rotation=True,
-        rotation_scale=1.0,
-        lever="grasp",
-        dofs=None,
-        correction=True,
-        push="speed",
-        radian_length=1.0,
-        model=None,
-    ):
+    def __init__(self, D, grasped, params, *, model=None, dofs=None):
+        if not isinstance(params, ControllerParams):
+            raise ValueError(
+                f"params must be ControllerParams (dimrig.params; a preset such as "
+                f"ROPE_WINDING), got {type(params).__name__}"
+            )
+        self.params = params
         self.D = _checks.distance_matrix(D)
-        self.stretch_limits = StretchLimits(self.D, lam)
-        self.lam = self.stretch_limits.lam
-        self.beta = _checks.nonnegative(beta, "beta")
-        self.alpha = _checks.positive(alpha, "alpha")
-        self.rotation = _checks.flag(rotation, "rotation")
-        self.rotation_scale = _checks.nonnegative(rotation_scale, "rotation_scale")
-        self.lever = _checks.lever(lever)
+        self.stretch_limits = StretchLimits(self.D, params.lam)
         self.dofs = _checks.dofs(dofs)
-        self.correction = _checks.flag(correction, "correction")
-        self.push = _checks.choice(push, "push", PUSHES)
-        self.radian_length = _checks.positive(radian_length, "radian_length")
         # Without rotation the rotation columns of J are zero: leave them out of the solve
         # (and of the avoidance) instead of asking the damped fallback to find that out.
-        self.moving = self.dofs if self.rotation else self.dofs[self.dofs < 3]
+        self.moving = self.dofs if params.rotation else self.dofs[self.dofs < 3]
         if len(self.moving) == 0:
             raise ValueError(f"dofs {self.dofs.tolist()} with rotation=False leave nothing to move")
         self._clamp_weights = (
-            None if self.radian_length == 1.0 else np.where(self.moving < 3, 1.0, radian_length)
+            None
+            if params.radian_length == 1.0
+            else np.where(self.moving < 3, 1.0, params.radian_length)
         )
         self._grasped = _checks.grasp_sets(grasped, len(self.D))
         if model is not None:
-            if k is not None:
-                _checks.nonnegative(k, "k")  # unused beside a model, but not wrong
-            if self.rotation_scale != 1.0 or self.lever != "grasp":
+            if params.rotation_scale != 1.0 or params.lever != "grasp":
                 raise ValueError(
                     "rotation_scale and lever shape the paper's Jacobian, built from k; a model "
                     "has its own (models.DiminishingRigidity takes them)"
                 )
-            if isinstance(model, DiminishingRigidity):
-                self.rotation_scale, self.lever = model.rotation_scale, model.lever
             self.model = model
             return
-        if k is None or isinstance(k, (str, JacobianModel)):
-            raise ValueError(
-                f"k must be a number (per metre), got {k!r}: a model that chooses k is the "
-                "Controller's `model` (the experiments' model='fit', 'ucb1', 'kalman')"
-            )
         self.model = DiminishingRigidity(
             self.D,
             self._grasped,
-            k,
-            rotation=self.rotation,
-            rotation_scale=self.rotation_scale,
-            lever=self.lever,
+            params.k,
+            rotation=params.rotation,
+            rotation_scale=params.rotation_scale,
+            lever=params.lever,
         )
 
     @classmethod
-    def for_world(cls, world, params=None, user_grippers=0, **options):
+    def for_world(cls, world, params, user_grippers=0):
         """A Controller for what a world tells the controller: D from its natural shape
         (along its edges, if it has any), its grasp, and the twist components its grippers
-        can move. In a collaborative task the first `user_grippers` belong to the user and
-        the controller moves the rest. `params` (a `params.ControllerParams`, such as the
-        preset `params.ROPE_WINDING`) gives the constructor's keywords; `options` give them
-        too, or override them (k, lam, beta, alpha, ...)."""
+        can move, with the parameters `params` (`params.ControllerParams`, such as the preset
+        `params.ROPE_WINDING`). In a collaborative task the first `user_grippers` belong to
+        the user and the controller moves the rest. A world moved by joint steps (`JOINTS`, an
+        arm) gets a controller of its gripper's whole twist, for `arm.ArmController` to map
+        onto the joints."""
         D = geodesic_distances(world.rest_points, world.edges)
-        keywords = ({} if params is None else params.options()) | options
-        return cls(D, world.grasped[user_grippers:], dofs=world.dofs, **keywords)
+        dofs = None if tuple(world.dofs) == JOINTS else world.dofs
+        return cls(D, world.grasped[user_grippers:], params, dofs=dofs)
 
     @property
     def grasped(self):
@@ -190,7 +159,7 @@ class Controller(Controlling):
         closest = self._check_closest(closest)
 
         J = self.jacobian_unchecked(points, gripper_poses)
-        correction = self.stretch_limits.correction(points) if self.correction else 0.0
+        correction = self.stretch_limits.correction(points) if self.params.correction else 0.0
         if len(self.moving) < 6:
             J = J[:, (6 * np.arange(self.n_grippers)[:, None] + self.moving).ravel()]
         solved = apply_pseudo_inverse(J, (desired + correction).ravel())
@@ -204,13 +173,13 @@ class Controller(Controlling):
                     gripper_poses[g],
                     p_gripper,
                     p_obstacle,
-                    self.beta,
+                    self.params.beta,
                     self.moving,
-                    self.push,
+                    self.params.push,
                 )
 
         twists = np.zeros((self.n_grippers, 6))
-        twists[:, self.moving] = clamp_step_unchecked(qdot, self.alpha, self._clamp_weights)
+        twists[:, self.moving] = clamp_step_unchecked(qdot, self.params.alpha, self._clamp_weights)
         return twists
 
     def jacobian_unchecked(self, points, gripper_poses):

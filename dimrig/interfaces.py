@@ -12,6 +12,7 @@ paper's model.
 Numpy only, like the paper's core: a world's contract names no simulator.
 """
 
+from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -41,6 +42,14 @@ class World(Protocol):
     dofs         the twist components (of vx, vy, vz, wx, wy, wz: 0-5) the grippers can
                  move, such as (0, 1, 5) in the plane; `JOINTS` for a world moved by joint
                  steps
+    dt, steps_per_command, settle_steps
+                 its timing: a command is carried out in `steps_per_command` steps of `dt`
+                 simulated seconds, then the object settles for `settle_steps` more (at
+                 most, in a world that stops once the object is still); a world without
+                 simulated time has dt 0
+    layout       where the object lies before the world is built (`worlds.layout`: a rope's
+                 RopeLayout, its capsules and their segment; a cloth's ClothLayout), or None
+                 for an object of another kind (the planar rope's nodes, a rigid body)
 
     `sense_points()` gives the (P, 3) true positions (the loop adds the sensor's noise);
     `gripper_poses()` the (G, 4, 4) world-from-gripper transforms; `closest(g)` the pair
@@ -58,6 +67,10 @@ class World(Protocol):
     edges: object
     grasped: list
     dofs: tuple
+    dt: float
+    steps_per_command: int
+    settle_steps: int
+    layout: object
 
     def sense_points(self): ...
 
@@ -130,6 +143,17 @@ def checked_sane(points, rest_points, name):
     return points
 
 
+@dataclass(frozen=True)
+class Evaluation:
+    """A task's answers for one set of points: its targets (T, 3), the desired displacement
+    (P, 3), rho and the coverage (`Task`)."""
+
+    targets: np.ndarray
+    desired: np.ndarray
+    error: float
+    coverage: float
+
+
 @runtime_checkable
 class Task(Protocol):
     """What the controller is asked to do (Section V): GetTargets, DesiredDisplacement, rho.
@@ -138,7 +162,9 @@ class Task(Protocol):
     targets)` -> (P, 3) the displacement the task asks of each point; `error(points,
     targets)` -> rho, a float, the number the run drives down; `coverage(points, targets)`
     -> the fraction of targets covered, NaN for a task that has no such notion (the
-    default).
+    default). `evaluate(points)` is all four at once, as an `Evaluation`: what `dimrig.run`
+    asks, once per set of points (the default asks the four in turn; a task whose answers
+    share a computation, `tasks.Coverage`'s nearest points, does it once).
     """
 
     def targets(self, points): ...
@@ -149,6 +175,15 @@ class Task(Protocol):
 
     def coverage(self, points, targets):
         return float("nan")
+
+    def evaluate(self, points):
+        targets = self.targets(points)
+        return Evaluation(
+            targets,
+            self.desired(points, targets),
+            self.error(points, targets),
+            self.coverage(points, targets),
+        )
 
 
 @runtime_checkable

@@ -111,10 +111,12 @@ def run(
     Each pass senses the points (line 3) and adds zero-mean Gaussian noise of standard
     deviation `noise` metres to them (the paper's sensor model, drawn from a Generator
     seeded by `seed`), senses the gripper poses (line 4), asks the task for targets and the
-    desired displacement (lines 5-6), asks the world for each gripper's closest obstacle
-    point, lets `controller.step` do lines 7-18, and sends the twists to the world
-    (line 19, MoveToConfiguration(q_t + qdot)). The controller sees only what a real sensor
-    would: noisy points, gripper poses, closest points. The History records the true state.
+    desired displacement (lines 5-6, `task.evaluate`, once per set of points: the sensed
+    ones, and the true ones that the History records when they differ), asks the world for
+    each gripper's closest obstacle point, lets `controller.step` do lines 7-18, and sends
+    the twists to the world (line 19, MoveToConfiguration(q_t + qdot)). The controller sees
+    only what a real sensor would: noisy points, gripper poses, closest points. The History
+    records the true state.
 
     A collaborative task (Section V.C) has a `user` who moves the world's first
     `user.n_grippers` grippers; the controller moves the rest. Each iteration the user's
@@ -135,7 +137,7 @@ def run(
     controller knows nothing of it.
 
     `progress`, if given, is called as progress(done, iterations) after each iteration (the
-    chapters' progress bars, `dimrig.notebook.progress_bar`), and as progress(done, done) if
+    chapters' progress bars, `dimrig.infra.notebook.progress_bar`), and as progress(done, done) if
     the run ends before its bound, so that a bar ends complete.
     """
     iterations = _checks.count(iterations, "iterations")
@@ -178,26 +180,24 @@ def run(
         true_points = np.array(world.sense_points(), dtype=float)
         sensed = true_points + rng.normal(0.0, noise, true_points.shape) if noise else true_points
         poses = np.array(world.gripper_poses(), dtype=float)
-        targets = task.targets(sensed)
-        sensed_error = task.error(sensed, targets)
+        asked = task.evaluate(sensed)
         if last is not None:
-            controller.model.observe(*last[:3], sensed, rho=(last[3], sensed_error))
-        desired = task.desired(sensed, targets)
+            controller.model.observe(*last[:3], sensed, rho=(last[3], asked.error))
         closest = [world.closest(g) for g in range(G)]
-        qdot = controller.step(sensed, poses[U:], desired, closest[U:])
-        last = (sensed, poses[U:], qdot, sensed_error)
+        qdot = controller.step(sensed, poses[U:], asked.desired, closest[U:])
+        last = (sensed, poses[U:], qdot, asked.error)
         if U:
             qdot = np.vstack([user.twists(world), qdot])
 
-        true_targets = task.targets(true_points)
-        rows["errors"].append(task.error(true_points, true_targets))
+        truth = asked if sensed is true_points else task.evaluate(true_points)
+        rows["errors"].append(truth.error)
         rows["gripper_poses"].append(poses)
         rows["points"].append(true_points)
         rows["clearance"].append(
             [np.inf if pair is None else np.linalg.norm(np.subtract(*pair)) for pair in closest]
         )
         rows["stretch"].append(controller.stretch_limits.strain(true_points))
-        rows["coverage"].append(task.coverage(true_points, true_targets))
+        rows["coverage"].append(truth.coverage)
         if stop is not None and np.isnan(rows["coverage"][0]):
             raise ValueError("stop: a stop rule reads the task's coverage; this task has none")
         rows["commands"].append(qdot)

@@ -15,20 +15,38 @@ Traceback (most recent call last):
 ValueError: kappa: the controller's parameters are k, lam, beta, alpha, rotation, ...
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from numbers import Real
 
+from . import _checks
+from .avoidance import PUSHES
 from .scenes import BULLET_UNIT
 
 
 @dataclass(frozen=True)
 class ControllerParams:
-    """The keywords of `dimrig.Controller`: k, the rigidity rate of Eq. 4 (per metre); lam,
-    Algorithm 1's stretching tolerance (metres); beta, Eq. 12's avoidance rate (per metre);
-    alpha, the largest step (Algorithm 3, line 16); rotation, whether J has rotation columns,
-    scaled by rotation_scale (Section V.B), with Eq. 6's lever arm `lever`; correction,
-    whether Algorithm 1 is on (Eq. 10, not Eq. 9); push, the length of Algorithm 2's
-    repulsion; radian_length, the metres a radian counts as in the step clamp."""
+    """What `dimrig.Controller` is told besides the object's D and grasp, each field checked
+    when the parameters are made:
+
+    - k, the rigidity rate of Eq. 4 (per metre): the paper's Jacobian's (a Controller given a
+      `model` drives with that model's instead);
+    - lam, Algorithm 1's stretching tolerance (metres);
+    - beta, Eq. 12's avoidance rate (per metre);
+    - alpha, the largest step (Algorithm 3, line 16), in metres (and radians);
+    - rotation, whether J has rotation columns (Eqs. 6-7); without them Eq. 9 is solved over
+      the translations alone;
+    - rotation_scale, a factor on J's rotation columns (Section V.B scales them by 50), and
+      lever, Eq. 6's lever arm: "grasp" (c(i, g) - v^g as printed, from the grasped point
+      nearest to i, the default) or "point" (p_i - v^g, exact for a rigid body): both
+      shape the paper's Jacobian only;
+    - correction, whether Algorithm 1 is on (Eq. 10; False solves Eq. 9, for Section V.D);
+    - push, how long Algorithm 2's repulsion is: "speed" (scale-free, the default) or "unit"
+      (as printed; `avoidance.avoid_obstacle` says why);
+    - radian_length, the metres a radian of rotation counts as in the step clamp
+      (`solve.clamp_step`): 1 takes one norm over metres and radians, as printed; the paper's
+      clamp, in Bullet units, counted a radian as one unit (`scenes.BULLET_UNIT`).
+    """
 
     k: float
     lam: float
@@ -47,6 +65,20 @@ class ControllerParams:
                 f"k must be a number (per metre), got {self.k!r}: a model that chooses k is "
                 "the experiment's model= ('fit', 'ucb1', 'kalman'; experiments.control)"
             )
+        checked = {
+            "k": _checks.nonnegative(self.k, "k"),
+            "lam": _checks.nonnegative(self.lam, "lam"),
+            "beta": _checks.nonnegative(self.beta, "beta"),
+            "alpha": _checks.positive(self.alpha, "alpha"),
+            "rotation": _checks.flag(self.rotation, "rotation"),
+            "rotation_scale": _checks.nonnegative(self.rotation_scale, "rotation_scale"),
+            "lever": _checks.lever(self.lever),
+            "correction": _checks.flag(self.correction, "correction"),
+            "push": _checks.choice(self.push, "push", PUSHES),
+            "radian_length": _checks.positive(self.radian_length, "radian_length"),
+        }
+        for name, value in checked.items():
+            object.__setattr__(self, name, value)
 
     def varied(self, **changes):
         """These parameters with `changes` (dataclasses.replace, unknown names refused)."""
@@ -57,8 +89,25 @@ class ControllerParams:
         return replace(self, **changes)
 
     def options(self):
-        """The Controller's keywords, as a dict."""
+        """The fields as a plain dict: what a Run's keywords hold (`as_params` reads it back)."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def as_params(params, preset, name="params"):
+    """An experiment's `params` as ControllerParams: the parameters themselves, or a mapping of
+    fields that vary the experiment's `preset` (a Run's keywords hold them as a dict).
+
+    >>> as_params({"k": 4.0}, ROPE_WINDING) == ROPE_WINDING.varied(k=4.0)
+    True
+    """
+    if isinstance(params, ControllerParams):
+        return params
+    if isinstance(params, Mapping):
+        return preset.varied(**params)
+    raise ValueError(
+        f"{name} must be ControllerParams (dimrig.params) or a dict of its fields, "
+        f"got {type(params).__name__}"
+    )
 
 
 # Section V.A in the plane (chapter 5): steps of 1 cm, translation only

@@ -11,6 +11,7 @@ import numpy as np
 from . import _checks
 
 BULLET_UNIT = 0.05  # metres: the paper's lengths and parameters were in Bullet units of 5 cm
+GRIPPER_RADIUS = 0.005  # the grippers' spheres, in every world
 
 # -- the rope experiment (Section V.A) --------------------------------------------------------
 
@@ -67,6 +68,39 @@ def flat_grid(n, size, corner=(0.0, 0.0), height=0.0):
     xs = np.linspace(0.0, size, n)
     x, y = np.meshgrid(xs, xs)
     return np.c_[corner[0] + x.ravel(), corner[1] + y.ravel(), np.full(n * n, height)]
+
+
+def grid_triangles(n):
+    """(2 (n - 1)^2, 3) the triangles of `flat_grid`'s n x n nodes, counter-clockwise seen from
+    above, two a square, square by square in the nodes' order: the pybullet cloth's mesh (and
+    so its springs), which the replays draw. Each square is cut along its diagonal that points
+    to the centre, so that the mesh is mirror-symmetric about both midlines: a symmetry task
+    (Section V.C) then asks for a shape the cloth can take.
+
+    >>> grid_triangles(3).tolist()  # four squares, each cut through the centre node 4
+    [[0, 1, 4], [0, 4, 3], [1, 2, 4], [2, 5, 4], [3, 4, 6], [4, 7, 6], [4, 5, 8], [4, 8, 7]]
+    """
+    n = _checks.count(n, "n", minimum=2)
+    j, i = np.meshgrid(np.arange(n - 1), np.arange(n - 1), indexing="ij")
+    a = (j * n + i).ravel()
+    b, c, d = a + 1, a + n + 1, a + n  # counter-clockwise around the square
+    toward_centre = ((2 * i + 1 < n - 1) == (2 * j + 1 < n - 1)).ravel()[:, None]
+    first = np.where(toward_centre, np.c_[a, b, c], np.c_[a, b, d])
+    second = np.where(toward_centre, np.c_[a, c, d], np.c_[b, c, d])
+    return np.stack([first, second], axis=1).reshape(-1, 3)
+
+
+def grid_edges(n):
+    """(2 n (n - 1), 2) the neighbouring nodes of `flat_grid`'s n x n nodes, along its rows
+    and its columns (the squares' sides, without `grid_triangles`' diagonals).
+
+    >>> grid_edges(2).tolist()
+    [[0, 1], [2, 3], [0, 2], [1, 3]]
+    """
+    nodes = np.arange(_checks.count(n, "n", minimum=2) ** 2).reshape(n, n)
+    along = np.c_[nodes[:, :-1].ravel(), nodes[:, 1:].ravel()]
+    across = np.c_[nodes[:-1, :].ravel(), nodes[1:, :].ravel()]
+    return np.vstack([along, across])
 
 
 TABLE_HALF = 0.2  # the table top is 0.4 m x 0.4 m (book/notes.md, 'From the 2013 code')

@@ -12,7 +12,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from . import _checks
-from .interfaces import Task
+from .interfaces import Evaluation, Task
 
 
 class Coverage(Task):
@@ -32,8 +32,6 @@ class Coverage(Task):
     1.005
     """
 
-    _last = None  # the last query, (points, targets, distances, nearest): `_nearest`
-
     def __init__(self, targets, covered=0.01):
         self.target_points = _checks.points(targets, "targets")
         self.covered = _checks.nonnegative(covered, "covered")
@@ -42,26 +40,18 @@ class Coverage(Task):
         """GetTargets: the fixed targets, whatever the object does."""
         return self.target_points
 
-    def _nearest(self, points, targets):
-        """(points, targets, distances, nearest): each target's nearest point. The main loop
-        asks rho, the desired displacement and the coverage of the same points, so the last
-        query is kept and answers again while the points and targets are equal to its own."""
+    def nearest(self, points, targets):
+        """(distances, nearest): for each target, the distance to the object's nearest point
+        and that point's index: what rho, the desired displacement and the coverage share."""
         points = _checks.points(points)
         targets = _checks.points(targets, "targets")
-        last = self._last
-        if (
-            last is not None
-            and np.array_equal(last[0], points)
-            and np.array_equal(last[1], targets)
-        ):
-            return last
-        distances, nearest = cKDTree(points).query(targets)
-        self._last = (points.copy(), targets.copy(), distances, nearest)
-        return self._last
+        return cKDTree(points).query(targets)
 
     def desired(self, points, targets):
         """DesiredDisplacement: (P, 3), each point pulled toward its uncovered targets."""
-        points, targets, distances, nearest = self._nearest(points, targets)
+        return self._desired(points, targets, *self.nearest(points, targets))
+
+    def _desired(self, points, targets, distances, nearest):
         pulling = distances > self.covered
         pulls = targets[pulling] - points[nearest[pulling]]
         desired = np.zeros_like(points)
@@ -71,16 +61,28 @@ class Coverage(Task):
 
     def error(self, points, targets):
         """rho: the sum over targets of the distance to the nearest point of the object."""
-        return float(self._nearest(points, targets)[2].sum())
+        return float(self.nearest(points, targets)[0].sum())
 
     def uncovered(self, points, targets):
         """(U, 3) the targets not covered: no point within `covered` of them."""
-        _, targets, distances, _ = self._nearest(points, targets)
-        return targets[distances > self.covered]
+        targets = _checks.points(targets, "targets")
+        return targets[self.nearest(points, targets)[0] > self.covered]
 
     def coverage(self, points, targets):
         """The fraction of targets covered (nearest point within `covered`)."""
-        return float(np.mean(self._nearest(points, targets)[2] <= self.covered))
+        return float(np.mean(self.nearest(points, targets)[0] <= self.covered))
+
+    def evaluate(self, points):
+        """The four answers for `points` from one nearest-point query (`interfaces.Task`)."""
+        points = _checks.points(points)
+        targets = self.targets(points)
+        distances, nearest = self.nearest(points, targets)
+        return Evaluation(
+            targets,
+            self._desired(points, targets, distances, nearest),
+            float(distances.sum()),
+            float(np.mean(distances <= self.covered)),
+        )
 
 
 class Matching(Task):

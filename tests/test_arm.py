@@ -10,6 +10,7 @@ import pytest
 import dimrig
 from dimrig.arm import ArmController
 from dimrig.experiments import arm_winding
+from dimrig.params import ControllerParams
 from dimrig.scenes import ARM_BASE, CYLINDER, ROPE_START
 from dimrig.worlds.arm import ArmRope
 from tests.helpers import chain
@@ -17,7 +18,8 @@ from tests.helpers import chain
 
 def _controller(rotation=True):
     D = dimrig.geodesic_distances(chain(6, 0.5))
-    return dimrig.Controller(D, [[0]], k=5.0, lam=0.01, beta=50.0, alpha=0.01, rotation=rotation)
+    params = ControllerParams(k=5.0, lam=0.01, beta=50.0, alpha=0.01, rotation=rotation)
+    return dimrig.Controller(D, [[0]], params)
 
 
 def test_with_an_identity_arm_the_joint_steps_are_the_gripper_twist():

@@ -5,6 +5,7 @@ import pytest
 from helpers import chain
 
 import dimrig
+from dimrig.params import ControllerParams
 from dimrig.tasks import Coverage
 
 POINTS = chain(4)
@@ -20,11 +21,13 @@ ASYMMETRIC = D.copy()
 ASYMMETRIC[0, 1] += 1
 
 
-def controller(**changes):
-    params = dict(k=1.0, lam=0.01, beta=10.0, alpha=0.01)
-    params.update(changes)
-    grasped = params.pop("grasped", [[0]])
-    return dimrig.Controller(params.pop("D", D), grasped, **params)
+def params(**changes):
+    return ControllerParams(**(dict(k=1.0, lam=0.01, beta=10.0, alpha=0.01) | changes))
+
+
+def controller(grasped=None, dofs=None, **changes):
+    grasped = [[0]] if grasped is None else grasped
+    return dimrig.Controller(D, grasped, params(**changes), dofs=dofs)
 
 
 CASES = {
@@ -128,20 +131,31 @@ CASES = {
         lambda: dimrig.jacobian(POINTS, POSES, [[0]], D, 1.0, rotation="False"),
         "rotation must be True or False",
     ),
-    "controller rotation": (lambda: controller(rotation="no"), "rotation must be True or False"),
+    "params rotation": (lambda: params(rotation="no"), "rotation must be True or False"),
     "strain limits mismatch": (
         lambda: dimrig.stretching.StretchLimits(D, 0.1).strain(POINTS[:2]),
         "points must have 4 rows",
     ),
     "A text": (lambda: dimrig.pseudo_inverse("J"), "A must be an array of numbers"),
     # controller
-    "controller k": (lambda: controller(k=-1), "k must be >= 0"),
-    "controller lam": (lambda: controller(lam=np.inf), "lam must be finite"),
-    "controller beta": (lambda: controller(beta=-5), "beta must be >= 0"),
-    "controller alpha": (lambda: controller(alpha=-0.1), "alpha must be > 0"),
-    "controller alpha nan": (lambda: controller(alpha=np.nan), "alpha must be finite"),
-    "controller lever": (lambda: controller(lever="tip"), "lever must be"),
-    "controller push": (lambda: controller(push="far"), 'push must be "speed" or "unit"'),
+    "params k": (lambda: params(k=-1), "k must be >= 0"),
+    "params k text": (lambda: params(k="fit"), "k must be a number"),
+    "params lam": (lambda: params(lam=np.inf), "lam must be finite"),
+    "params lam negative": (lambda: params(lam=-0.01), "lam must be >= 0"),
+    "params beta": (lambda: params(beta=-5), "beta must be >= 0"),
+    "params alpha": (lambda: params(alpha=-0.1), "alpha must be > 0"),
+    "params alpha zero": (lambda: params(alpha=0.0), "alpha must be > 0"),
+    "params alpha nan": (lambda: params(alpha=np.nan), "alpha must be finite"),
+    "params lever": (lambda: params(lever="tip"), "lever must be"),
+    "params push": (lambda: params(push="far"), 'push must be "speed" or "unit"'),
+    "params rotation_scale": (lambda: params(rotation_scale=-2.0), "rotation_scale must be >= 0"),
+    "params radian_length": (lambda: params(radian_length=0.0), "radian_length must be > 0"),
+    "params correction": (lambda: params(correction=1), "correction must be True or False"),
+    "params unknown": (lambda: params().varied(kappa=4.0), "kappa: the controller's parameters"),
+    "controller params a dict": (
+        lambda: dimrig.Controller(D, [[0]], dict(k=1.0, lam=0.01, beta=10.0, alpha=0.01)),
+        "params must be ControllerParams",
+    ),
     "avoid push": (
         lambda: dimrig.avoid_obstacle(np.zeros(6), POSE, [0, 0, 0], [1, 0, 0], 1.0, push=1.0),
         "push must be",

@@ -6,6 +6,7 @@ import pybullet
 import pytest
 
 import dimrig
+from dimrig.params import ControllerParams
 from dimrig.worlds import BulletCloth
 
 
@@ -87,8 +88,7 @@ def test_the_controller_drives_the_cloth():
             cloth.move_grippers(np.zeros((2, 6)))
         task = Matching(cloth.sense_points() + [0.05, 0.0, 0.0])
         D = dimrig.geodesic_distances(cloth.rest_points, cloth.edges)
-        controller = dimrig.Controller(
-            D, cloth.grasped, k=14.0, lam=0.005, beta=2000.0, alpha=0.005, rotation_scale=50.0
-        )
+        params = ControllerParams(k=14.0, lam=0.005, beta=2000.0, alpha=0.005, rotation_scale=50.0)
+        controller = dimrig.Controller(D, cloth.grasped, params)
         history = dimrig.run(cloth, task, controller, 20)
     assert history.errors[-1] < 0.6 * history.errors[0]

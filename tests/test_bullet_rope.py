@@ -6,9 +6,9 @@ import pybullet
 import pytest
 
 import dimrig
+from dimrig.kinematics import quaternion_from_rotation
 from dimrig.scenes import CYLINDER, CYLINDER_CENTER, CYLINDER_RADIUS
 from dimrig.worlds import BulletRope, SimulationError
-from dimrig.worlds.bullet import bullet_quaternion
 
 
 @pytest.fixture
@@ -155,7 +155,7 @@ def test_the_quaternion_of_a_rotation_gives_pybullet_the_same_rotation():
     turns += [np.eye(3)] + [np.linalg.qr(rng.normal(size=(3, 3)))[0] for _ in range(200)]
     for R in turns:
         R = R * np.linalg.det(R)  # a rotation, not a reflection
-        q = bullet_quaternion(R)
+        q = quaternion_from_rotation(R)
         assert np.linalg.norm(q) == pytest.approx(1.0)
         back = np.reshape(pybullet.getMatrixFromQuaternion(q), (3, 3))
         np.testing.assert_allclose(back, R, atol=1e-12)

@@ -3,10 +3,14 @@
 import numpy as np
 import pytest
 
-from dimrig.experiments import cylinder_clearance, planar_winding, rope_winding
-from dimrig.scenes import CYLINDER_CENTER, CYLINDER_HEIGHT, CYLINDER_RADIUS  # the defaults
-
-GRIPPER_RADIUS = 0.005
+from dimrig.analysis import cylinder_clearance
+from dimrig.experiments import planar_winding, rope_winding
+from dimrig.scenes import (  # the defaults
+    CYLINDER_CENTER,
+    CYLINDER_HEIGHT,
+    CYLINDER_RADIUS,
+    GRIPPER_RADIUS,
+)
 
 
 @pytest.fixture(scope="module")
@@ -36,12 +40,12 @@ def test_the_rope_is_not_torn(winding):
 def test_lower_k_winds_faster_early():
     """Fig. 3: a stiff assumption (low k) moves the middle of the rope, which the targets
     pull on, sooner; with k = 40 /m the middle has almost no weight in J."""
-    low, high = (rope_winding(k=k, iterations=40) for k in (4.0, 40.0))
+    low, high = (rope_winding(params={"k": k}, iterations=40) for k in (4.0, 40.0))
     assert low.errors[-1] < high.errors[-1] - 5.0
     assert high.errors[-1] > 0.97 * high.errors[0]  # k = 40 /m: the rope has barely moved
 
 
 def test_lower_k_winds_faster_early_in_the_plane():
     """The same ordering in chapter 5's planar winding."""
-    low, high = (planar_winding(k=k, iterations=60) for k in (4.0, 40.0))
+    low, high = (planar_winding(params={"k": k}, iterations=60) for k in (4.0, 40.0))
     assert low.errors[40] < 0.5 * high.errors[40]

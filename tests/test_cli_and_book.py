@@ -3,8 +3,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dimrig import notebook
 from dimrig.figures import FIGURES, main
+from dimrig.infra import notebook
 
 ROOT = Path(__file__).resolve().parents[1]
 

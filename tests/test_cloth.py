@@ -7,6 +7,7 @@ from helpers import is_closed, needs_bullet
 
 import dimrig
 from dimrig import History
+from dimrig.analysis import table_clearance
 from dimrig.experiments import (
     cloth_spreading,
     collaborative_cloth,
@@ -14,7 +15,6 @@ from dimrig.experiments import (
     corner_patch,
     folding_plan,
     stretching_compensation,
-    table_clearance,
 )
 from dimrig.scenes import flat_grid
 from dimrig.tasks import Symmetry
@@ -163,7 +163,7 @@ def test_the_grippers_pinch_a_patch_so_rotation_takes_part(spreading):
 
 
 def test_turning_rotation_off_changes_the_spreading(spreading):
-    translating = cloth_spreading(iterations=120, rotation=False)
+    translating = cloth_spreading(iterations=120, params={"rotation": False})
     assert np.abs(translating.commands[:, :, 3:]).max() == 0
     gap = np.abs(translating.errors - spreading.errors).max()
     assert gap > 0.5, gap  # metres of rho: the turns moved the cloth
@@ -213,7 +213,7 @@ def test_the_hand_off_gives_the_user_the_robots_points():
 
 @pytest.fixture(scope="module")
 def stretching():
-    return {flag: stretching_compensation(correction=flag) for flag in (True, False)}
+    return {flag: stretching_compensation(params={"correction": flag}) for flag in (True, False)}
 
 
 def test_the_correction_keeps_the_strain_well_below(stretching):
@@ -307,11 +307,12 @@ def test_the_cloth_options_reach_the_world():
     from dimrig.experiments.cloth import PAPER_SCALE
 
     assert PAPER_SCALE["n"] == 45 and PAPER_SCALE["covered"] == 0.01
-    assert PAPER_SCALE["cloth"]["stiffness"] == 120.0  # the world's options, apart
-    soft = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=5.0), engine="bullet")
-    stiff = cloth_spreading(n=6, iterations=2, cloth=dict(stiffness=200.0), engine="bullet")
+    assert PAPER_SCALE["world_options"]["stiffness"] == 120.0  # the world's options, apart
+    soft = cloth_spreading(n=6, iterations=2, world_options=dict(stiffness=5.0), engine="bullet")
+    stiff = cloth_spreading(n=6, iterations=2, world_options=dict(stiffness=200.0), engine="bullet")
     assert stiff.stretch[-1] < soft.stretch[-1]
     with pytest.raises(ValueError, match="dt"):
-        cloth_spreading(n=6, iterations=1, cloth=dict(dt=-1.0), engine="bullet")
+        cloth_spreading(n=6, iterations=1, world_options=dict(dt=-1.0), engine="bullet")
     with pytest.raises(ValueError, match="stiffness: the controller's parameters are"):
-        cloth_spreading(n=6, iterations=1, stiffness=5.0)  # a world's option, not the controller's
+        # a world's option, not the controller's
+        cloth_spreading(n=6, iterations=1, params={"stiffness": 5.0})

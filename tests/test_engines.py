@@ -8,8 +8,9 @@ import pytest
 from helpers import needs_mujoco
 
 import dimrig.worlds
-from dimrig import notebook, worlds
-from dimrig.runs import Run
+from dimrig import worlds
+from dimrig.infra import notebook
+from dimrig.infra.runs import Run
 from dimrig.worlds import EngineMissing, book_engine, engine_world, use_engine
 
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from helpers import needs_bullet
 
-from dimrig.figures.engines import ENGINES, NOISE, PANELS, claims, draw_ext4
+from dimrig.analysis import claims
+from dimrig.figures.engines import ENGINES, NOISE, PANELS, draw_ext4
 
 
 def _seeds(*runs):

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from dimrig import runs
 from dimrig.figures import in_chapters
+from dimrig.infra import runs
 
 ROOT = Path(__file__).resolve().parents[1]
 STEM = "fig1-diminishing-rigidity"  # Fig. 1: two short runs of the planar rope

@@ -10,7 +10,7 @@ from dimrig import interfaces, models, tuning
 from dimrig.arm import ArmController
 from dimrig.experiments import collaborative_cloth, folding_plan
 from dimrig.interfaces import JOINTS, Controlling, JacobianModel, Task, User, World
-from dimrig.params import ROPE_WINDING
+from dimrig.params import ROPE_WINDING, ControllerParams
 from dimrig.scenes import CYLINDER
 from dimrig.tasks import Coverage, Matching, Symmetry
 from dimrig.users import ScriptedUser, WidgetUser
@@ -50,6 +50,11 @@ def test_every_world_keeps_the_world_contract(make):
             assert edges.shape[1] == 2 and edges.min() >= 0 and edges.max() < P
         assert tuple(world.dofs) == JOINTS or set(world.dofs) <= set(range(6))
         assert all(np.issubdtype(np.asarray(held).dtype, np.integer) for held in world.grasped)
+        assert world.dt >= 0 and isinstance(world.dt, float)
+        assert isinstance(world.steps_per_command, int) and world.steps_per_command >= 1
+        assert isinstance(world.settle_steps, int) and world.settle_steps >= 0
+        if world.layout is not None:
+            np.testing.assert_array_equal(world.layout.rest_points, world.rest_points)
         assert world.sense_points().shape == (P, 3)
         poses = world.gripper_poses()
         assert poses.shape == (G, 4, 4)
@@ -82,7 +87,24 @@ def test_every_world_keeps_the_world_contract(make):
         world.grasp(0, held)
         np.testing.assert_array_equal(world.grasped[0], held)
     with pytest.raises(RuntimeError, match="closed"):
-        world.sense_points() if type(world).__name__ != "BulletCloth" else world.gripper_poses()
+        world.sense_points()
+
+
+@pytest.mark.parametrize("kind", ["rope", "cloth"])
+def test_every_engines_world_of_a_kind_takes_its_layouts_arguments(kind):
+    import inspect
+
+    from dimrig.worlds import ENGINES, engine_world, layout
+
+    laid = inspect.signature(getattr(layout, f"{kind}_layout")).parameters
+    names = [name for name in laid if name != "cylinder" or kind == "rope"]
+    for engine in ENGINES:
+        if not installed(engine):
+            continue
+        taken = inspect.signature(engine_world(kind, engine)).parameters
+        assert set(names) <= set(taken), (engine, sorted(set(names) - set(taken)))
+        positional = [n for n, p in taken.items() if p.kind is p.POSITIONAL_OR_KEYWORD]
+        assert positional == [n for n in names if n in positional], engine  # in their order
 
 
 def test_the_rigid_world_moves_its_object_only_while_it_holds_it():
@@ -128,7 +150,9 @@ def test_every_task_keeps_the_task_contract(task, covers):
 
 def test_a_stop_rule_refuses_a_task_without_coverage():
     world = RigidWorld(rest, np.eye(4))
-    controller = dimrig.Controller.for_world(world, k=0.0, lam=0.01, beta=0.0, alpha=0.01)
+    controller = dimrig.Controller.for_world(
+        world, ControllerParams(k=0.0, lam=0.01, beta=0.0, alpha=0.01)
+    )
     with pytest.raises(ValueError, match=r"stop: .* has none"):
         dimrig.run(world, Matching(rest), controller, 5, stop=dimrig.Converged())
     assert np.allclose(world.sense_points(), rest)  # refused before the first move
@@ -190,7 +214,13 @@ def test_every_user_and_controller_keeps_its_contract():
     if not installed("bullet"):
         return  # the arm is pybullet's alone
     with world_class("ArmRope")(n=10, length=0.25, start=(0.3, 0.0)) as arm_world:
-        arm = ArmController.for_world(arm_world, **ROPE_WINDING.options())
+        arm = ArmController(
+            dimrig.Controller.for_world(arm_world, ROPE_WINDING),
+            arm_world.arm_jacobian,
+            arm_world.joints,
+            arm_world.limits,
+            arm_world.max_joint_step,
+        )
         assert isinstance(arm, Controlling) and tuple(arm.dofs) == tuple(arm_world.dofs)
         assert arm.grasped is arm.controller.grasped
         step = arm.step(arm_world.sense_points(), arm_world.gripper_poses(), np.ones((10, 3)))
@@ -204,8 +234,10 @@ def test_a_thing_missing_a_member_is_not_taken_for_one():
 
     assert not isinstance(HalfAModel(), JacobianModel)
     with pytest.raises(ValueError, match="k must be a number"):
-        dimrig.Controller(D, [[0]], k=HalfAModel(), lam=0.01, beta=1.0, alpha=0.01)
-    controller = dimrig.Controller(D, [[0]], k=1.0, lam=0.01, beta=1.0, alpha=0.01)
+        ControllerParams(k=HalfAModel(), lam=0.01, beta=1.0, alpha=0.01)
+    controller = dimrig.Controller(
+        D, [[0]], ControllerParams(k=1.0, lam=0.01, beta=1.0, alpha=0.01)
+    )
     with pytest.raises(ValueError, match="model must be a Jacobian model"):
         controller.model = HalfAModel()
     assert not isinstance(object(), interfaces.World)

@@ -4,7 +4,11 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import dimrig
-from dimrig.kinematics import rotation_from_vector
+from dimrig.kinematics import (
+    quaternion_from_rotation,
+    rotation_from_quaternion,
+    rotation_from_vector,
+)
 
 vectors = st.lists(st.floats(-3, 3), min_size=3, max_size=3).map(np.array)
 
@@ -38,3 +42,25 @@ def test_apply_twist_keeps_a_rotation(rotation, translation, twist):
 def test_zero_twist_leaves_the_pose():
     pose = dimrig.pose_from([0.2, -0.4, 1.0], [1, 2, 3])
     np.testing.assert_allclose(dimrig.apply_twist(pose, np.zeros(6)), pose)
+
+
+def test_quaternions_agree_with_scipy_in_either_order_and_round_trip():
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(4)
+    turns = [np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0]), np.diag([-1.0, -1.0, 1.0])]
+    turns += [np.eye(3)] + list(Rotation.random(100, random_state=rng).as_matrix())
+    for R in turns:
+        q = np.array(quaternion_from_rotation(R))
+        expected = Rotation.from_matrix(R).as_quat()
+        # q and -q are one rotation: compare up to that sign
+        np.testing.assert_allclose(q * np.sign(q @ expected), expected, atol=1e-12)
+        np.testing.assert_allclose(quaternion_from_rotation(R, scalar_first=True), np.roll(q, 1))
+        np.testing.assert_allclose(rotation_from_quaternion(q), R, atol=1e-12)
+        np.testing.assert_allclose(
+            rotation_from_quaternion(np.roll(q, 1), scalar_first=True), R, atol=1e-12
+        )
+    stack = Rotation.random(5, random_state=rng)
+    np.testing.assert_allclose(
+        rotation_from_quaternion(stack.as_quat()), stack.as_matrix(), atol=1e-12
+    )

@@ -70,7 +70,7 @@ def test_a_run_pools_workers_die_with_their_owner():
     parent, children = _owner(
         """
         import time
-        from dimrig import executors, runs as dimrig_runs
+        from dimrig.infra import executors, runs as dimrig_runs
         executor = executors.make_executor("process", 2)
         naps = [dimrig_runs.Run("helpers:nap", {"seconds": 600}) for _ in range(2)]
         futures = [executor.submit(dimrig_runs._call, nap) for nap in naps]

@@ -7,6 +7,7 @@ from helpers import chain
 import dimrig
 from dimrig import models
 from dimrig.experiments.control import model_from_spec, model_name
+from dimrig.params import ControllerParams
 from dimrig.tuning import KalmanBandit, UCB1Normal
 
 
@@ -41,19 +42,19 @@ def test_a_controller_given_the_paper_s_model_steps_exactly_as_with_its_k():
     rng = np.random.default_rng(1)
     D, grasped, points, poses = _state(rng)
     desired = rng.normal(size=points.shape)
-    options = dict(lam=0.01, beta=10.0, alpha=0.05)
-    by_k = dimrig.Controller(D, grasped, k=4.0, rotation_scale=5.0, **options)
+    params = ControllerParams(k=4.0, lam=0.01, beta=10.0, alpha=0.05)
+    by_k = dimrig.Controller(D, grasped, params.varied(rotation_scale=5.0))
     model = models.DiminishingRigidity(D, grasped, 4.0, rotation_scale=5.0)
-    by_model = dimrig.Controller(D, grasped, model=model, **options)
+    by_model = dimrig.Controller(D, grasped, params, model=model)
     np.testing.assert_array_equal(
         by_model.step(points, poses, desired), by_k.step(points, poses, desired)
     )
-    assert by_model.model is model and by_model.k == 4.0 and by_model.rotation_scale == 5.0
+    assert by_model.model is model and by_model.k == 4.0 and by_model.model.rotation_scale == 5.0
     with pytest.raises(ValueError, match="rotation_scale"):  # it would be ignored: refused
-        dimrig.Controller(D, grasped, model=model, rotation_scale=5.0, **options)
+        dimrig.Controller(D, grasped, params.varied(rotation_scale=5.0), model=model)
     other = models.DiminishingRigidity(D, grasped[::-1], 4.0)
     with pytest.raises(ValueError, match="grasp"):
-        dimrig.Controller(D, grasped, model=other, **options)
+        dimrig.Controller(D, grasped, params, model=other)
     learned = models.AdaptiveJacobian(np.zeros((3 * len(D), 12)))
     with pytest.raises(ValueError, match="re-grasp"):  # a matrix start knows no grasp
         by_model.model = learned
@@ -154,7 +155,9 @@ def test_a_run_tells_the_model_every_move():
     from dimrig.worlds import PlanarRope
 
     world = PlanarRope(n=12, length=0.6, grasp=(0,))
-    controller = dimrig.Controller.for_world(world, k=5.0, lam=0.01, beta=1.0, alpha=0.01)
+    controller = dimrig.Controller.for_world(
+        world, ControllerParams(k=5.0, lam=0.01, beta=1.0, alpha=0.01)
+    )
     start = controller.model
     learning = models.AdaptiveJacobian(start, learning_rate=0.5)
     controller.model = learning
@@ -190,7 +193,8 @@ def test_a_bandit_over_models_drives_with_its_arm_and_teaches_every_model(bandit
     paper = models.DiminishingRigidity(D, grasped, 4.0)
     arms = [model_from_spec(spec, paper) for spec in ("adaptive", "least_squares", "rigidity")]
     over_models = bandit(arms)
-    controller = dimrig.Controller(D, grasped, lam=0.01, beta=1.0, alpha=0.05, model=over_models)
+    params = ControllerParams(k=4.0, lam=0.01, beta=1.0, alpha=0.05)  # k unused: the model's
+    controller = dimrig.Controller(D, grasped, params, model=over_models)
     played = arms[over_models.arm].jacobian(points, poses)
     np.testing.assert_array_equal(controller.jacobian(points, poses), played)
     twists = rng.normal(0.0, 0.01, (2, 6))
@@ -226,7 +230,8 @@ def test_specs_name_the_models_and_bad_ones_say_what_is_expected():
             np.zeros((6, 3)), np.stack([np.eye(4)] * 2), np.zeros((1, 6)), np.zeros((6, 3))
         )
     with pytest.raises(ValueError, match="model"):
-        dimrig.Controller(D, grasped, k=4.0, lam=0.01, beta=1.0, alpha=0.05).model = "adaptive"
+        params = ControllerParams(k=4.0, lam=0.01, beta=1.0, alpha=0.05)
+        dimrig.Controller(D, grasped, params).model = "adaptive"
 
 
 def test_the_experiments_take_a_model_or_a_set_of_them():
@@ -240,7 +245,7 @@ def test_the_experiments_take_a_model_or_a_set_of_them():
     bandit = rope_winding(iterations=4, model=["rigidity", {"kind": "least_squares", "window": 2}])
     assert len(bandit) == 4
     with pytest.raises(ValueError, match="k must be a number"):
-        rope_winding(iterations=2, k="fit")
+        rope_winding(iterations=2, params={"k": "fit"})
     study = prediction_study("rope", ["rigidity", "adaptive"], iterations=5)
     assert study["names"] == ["rigidity", "adaptive"] and study["errors"].shape == (2, 4)
     assert np.all((study["errors"] > 0) & np.isfinite(study["errors"]))
@@ -253,7 +258,9 @@ def test_on_a_simulated_rope_broyden_predicts_better_and_the_wrong_sign_worse():
     from dimrig.worlds import PlanarRope
 
     world = PlanarRope(n=12, length=0.6, grasp=(0,))
-    controller = dimrig.Controller.for_world(world, k=5.0, lam=0.01, beta=1.0, alpha=0.01)
+    controller = dimrig.Controller.for_world(
+        world, ControllerParams(k=5.0, lam=0.01, beta=1.0, alpha=0.01)
+    )
     paper = controller.model
     right = models.AdaptiveJacobian(paper, learning_rate=0.5)
     wrong = _WrongSign(models.DiminishingRigidity(paper.D, paper.grasped, 5.0), 0.5)

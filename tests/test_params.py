@@ -30,11 +30,11 @@ def test_the_presets_are_the_papers_values_in_metres():
 
 
 def test_an_experiment_runs_with_its_preset_and_varies_one_value():
-    default, smaller = (planar_winding(iterations=3, **a) for a in ({}, {"alpha": 0.004}))
+    default, smaller = (planar_winding(iterations=3, params=a) for a in ({}, {"alpha": 0.004}))
     assert np.linalg.norm(default.commands, axis=(1, 2)).max() == pytest.approx(
         PLANAR_WINDING.alpha
     )
     assert np.linalg.norm(smaller.commands, axis=(1, 2)).max() == pytest.approx(0.004)
     assert isinstance(PLANAR_WINDING, ControllerParams)
     with pytest.raises(ValueError, match="stiffness: the controller's parameters"):
-        planar_winding(iterations=1, stiffness=3.0)
+        planar_winding(iterations=1, params={"stiffness": 3.0})

@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 import dimrig
+from dimrig.params import ControllerParams
 from dimrig.tasks import Matching
 from dimrig.worlds import PlanarRope, SimulationError
 
@@ -131,7 +132,10 @@ def test_the_controller_drives_the_planar_rope_toward_targets():
     targets = world.sense_points() - [0.1, 0.0, 0.0]  # towed along its length
     D = dimrig.geodesic_distances(world.rest_points)
     controller = dimrig.Controller(
-        D, world.grasped, k=5.0, lam=0.005, beta=50.0, alpha=0.01, dofs=world.dofs
+        D,
+        world.grasped,
+        ControllerParams(k=5.0, lam=0.005, beta=50.0, alpha=0.01),
+        dofs=world.dofs,
     )
     history = dimrig.run(world, Matching(targets), controller, 40)
     assert history.errors[-1] < 0.5 * history.errors[0]

@@ -9,8 +9,15 @@ import pytest
 from helpers import CHROMIUM, meshcat_servers, needs_chromium
 
 from dimrig.experiments import cloth_spreading, rope_winding
-from dimrig.scenes import CYLINDER, FLOOR, TABLE_BOX, cylinder_targets, table_targets
-from dimrig.viz.replay import frame_camera, grid_faces, save_replay
+from dimrig.scenes import (
+    CYLINDER,
+    FLOOR,
+    TABLE_BOX,
+    cylinder_targets,
+    grid_triangles,
+    table_targets,
+)
+from dimrig.viz.replay import frame_camera, save_replay
 from dimrig.viz.scene import MeshcatView
 
 
@@ -90,11 +97,25 @@ def test_a_replay_refuses_a_grid_that_is_not_the_cloth(tmp_path, cloth_history):
         save_replay(tmp_path / "x.html", cloth_history, grid=14)
 
 
-def test_the_cloth_grid_faces_cover_every_cell_once():
-    faces = grid_faces(3)
-    assert faces.shape == (8, 3) and faces.max() == 8
-    cells = {tuple(sorted(set(a) | set(b))) for a, b in zip(faces[:4], faces[4:], strict=True)}
-    assert cells == {(0, 1, 3, 4), (1, 2, 4, 5), (3, 4, 6, 7), (4, 5, 7, 8)}
+def test_the_cloth_triangles_cover_every_cell_once_mirrored_about_both_midlines():
+    n = 5
+    faces = grid_triangles(n)
+    assert faces.shape == (2 * (n - 1) ** 2, 3) and faces.max() == n * n - 1
+    cells = {tuple(sorted(set(a) | set(b))) for a, b in zip(faces[::2], faces[1::2], strict=True)}
+    corners = {
+        (j * n + i, j * n + i + 1, j * n + i + n, j * n + i + n + 1)
+        for j in range(4)
+        for i in range(4)
+    }
+    assert cells == corners
+    # counter-clockwise seen from above: every triangle's normal points up
+    points = np.c_[np.tile(np.arange(n), n), np.repeat(np.arange(n), n), np.zeros(n * n)]
+    a, b, c = (points[faces[:, k]] for k in range(3))
+    assert (np.cross(b - a, c - a)[:, 2] > 0).all()
+    # mirrored in x (node j n + i to j n + n - 1 - i) the mesh is itself
+    mirror = (np.arange(n * n) // n) * n + n - 1 - np.arange(n * n) % n
+    as_sets = {frozenset(t) for t in faces.tolist()}
+    assert {frozenset(mirror[t]) for t in faces.tolist()} == as_sets
 
 
 def test_the_camera_keeps_every_corner_in_view():

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dimrig import executors, runs
 from dimrig.figures import main
+from dimrig.infra import executors, runs
 from tests.helpers import CALLS
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -195,3 +195,30 @@ def test_cached_says_whether_a_chapter_can_read_every_run(tmp_path):
     assert not runs.cached(batch, cache) and runs.cached(batch[:1], cache)
     runs.compute(batch, cache=cache, log=None)
     assert runs.cached(batch, cache)
+
+
+def test_editing_a_measurement_or_the_arm_recomputes_no_run_of_the_paper(tmp_path):
+    copy = tmp_path / "dimrig"
+    shutil.copytree(runs.PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    experiments = [
+        "dimrig.experiments.rope",
+        "dimrig.experiments.cloth",
+        "dimrig.experiments.planar",
+        "dimrig.experiments.engines",
+    ]
+
+    def versions():
+        runs.code_version.cache_clear()
+        return [runs.code_version(module, copy) for module in experiments]
+
+    before = versions()
+    # the analysis package measures finished runs, and the arm's controller is chapter 12's
+    edited = sorted((copy / "analysis").glob("*.py")) + [copy / "arm.py"]
+    for path in edited:
+        with open(path, "a") as file:
+            file.write("x = 1\n")
+    assert versions() == before
+    # and the check sees an edit of what they do run
+    with open(copy / "tasks.py", "a") as file:
+        file.write("x = 1\n")
+    assert all(a != b for a, b in zip(versions(), before, strict=True))

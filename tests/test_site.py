@@ -28,7 +28,7 @@ CHAPTER = {
             "source": (
                 "import matplotlib.pyplot as plt\n"
                 "from dimrig.experiments import rope_winding\n"
-                "from dimrig.notebook import replay_path, test_mode\n"
+                "from dimrig.infra.notebook import replay_path, test_mode\n"
                 "from dimrig.scenes import CYLINDER\n"
                 "from dimrig.viz.replay import show_replay\n"
                 "print('reading mode' if not test_mode() else 'test mode')\n"

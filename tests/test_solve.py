@@ -4,6 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import dimrig
+from dimrig.params import ControllerParams
 
 seeds = st.integers(0, 2**32 - 1)
 
@@ -72,9 +73,8 @@ def test_the_controllers_radian_length_weighs_rotation_in_its_clamp():
     desired = np.c_[np.zeros(6), np.linspace(0, 0.5, 6), np.zeros(6)]  # a turn about z
     steps = {}
     for length in (1.0, 0.05):
-        controller = dimrig.Controller(
-            D, [[0, 1]], k=5.0, lam=0.01, beta=0.0, alpha=0.002, radian_length=length
-        )
+        params = ControllerParams(k=5.0, lam=0.01, beta=0.0, alpha=0.002, radian_length=length)
+        controller = dimrig.Controller(D, [[0, 1]], params)
         steps[length] = controller.step(rest, pose[None], desired)[0]
         weighted = steps[length] * np.r_[np.ones(3), np.full(3, length)]
         assert np.linalg.norm(weighted) == pytest.approx(0.002)

@@ -3,6 +3,7 @@ import pytest
 
 import dimrig
 from dimrig import reference
+from dimrig.params import ControllerParams
 from dimrig.tasks import Coverage, Matching
 from dimrig.worlds import RigidWorld
 
@@ -26,7 +27,7 @@ def _rigid_setup(obstacles=(), seed=0):
     task = Matching(local @ goal[:3, :3].T + goal[:3, 3])
     D = dimrig.geodesic_distances(world.rest_points)
     controller = dimrig.Controller(
-        D, world.grasped, k=0.0, lam=0.01, beta=50.0, alpha=0.01, lever="point"
+        D, world.grasped, ControllerParams(k=0.0, lam=0.01, beta=50.0, alpha=0.01, lever="point")
     )
     return world, task, controller
 
@@ -37,7 +38,7 @@ def test_coverage_answers_for_the_points_it_is_given_not_the_last_ones():
     targets = task.targets(points)
     assert task.error(points, targets) == pytest.approx(1.0)
     assert task.coverage(points, targets) == 0.5
-    points[0] = [0.0, 0.0, 1.0]  # moved in place: the kept query no longer answers
+    points[0] = [0.0, 0.0, 1.0]  # moved in place: the answers are for the points as they are now
     assert task.error(points, targets) == pytest.approx(1.0 + np.sqrt(2.0))
     assert task.coverage(points, targets) == 0.0
     np.testing.assert_allclose(task.desired(points, targets)[0], [1.0, 0.0, -2.0])

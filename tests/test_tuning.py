@@ -6,6 +6,7 @@ import pytest
 import dimrig
 from dimrig import models
 from dimrig.experiments.control import model_from_spec
+from dimrig.params import ControllerParams
 from dimrig.tuning import ARMS, FittedK, KalmanBandit, UCB1Normal, over_k
 from tests.helpers import chain, grid, random_pose
 
@@ -175,7 +176,7 @@ def test_the_spec_names_and_bad_input():
     with pytest.raises(ValueError, match="k must be a number"):
         dimrig.params.ROPE_WINDING.varied(k="fit")
     with pytest.raises(ValueError, match="k must be a number"):
-        dimrig.Controller(paper.D, [[0]], k=paper, lam=0.01, beta=1.0, alpha=0.01)
+        ControllerParams(k=paper, lam=0.01, beta=1.0, alpha=0.01)  # a model is not a k
 
 
 def test_run_tells_the_fitted_model_and_records_k():
@@ -184,7 +185,7 @@ def test_run_tells_the_fitted_model_and_records_k():
     rng = np.random.default_rng(0)
     world = RigidWorld(chain(10), random_pose(rng, 0.1))
     controller = dimrig.Controller.for_world(
-        world, k=30.0, lam=0.01, beta=10.0, alpha=0.01, lever="point"
+        world, ControllerParams(k=30.0, lam=0.01, beta=10.0, alpha=0.01, lever="point")
     )
     controller.model = FittedK(controller.D, controller.grasped, 30.0, lever="point", rate=0.5)
     task = dimrig.tasks.Matching(world.sense_points() + [0.05, 0.0, 0.0])
@@ -197,7 +198,9 @@ def test_a_model_that_tunes_k_with_a_user_is_refused():
     from dimrig.worlds import RigidWorld
 
     world = RigidWorld(chain(4), np.eye(4))
-    controller = dimrig.Controller.for_world(world, k=3.0, lam=0.01, beta=1.0, alpha=0.01)
+    controller = dimrig.Controller.for_world(
+        world, ControllerParams(k=3.0, lam=0.01, beta=1.0, alpha=0.01)
+    )
     controller.model = model_from_spec("kalman", controller.model)
     task = dimrig.tasks.Matching(world.sense_points())
     with pytest.raises(ValueError, match="user"):

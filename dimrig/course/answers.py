@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ..exercises.feedback import AnswerElsewhere
-from ..lifetime import child_environment
+from ..infra.lifetime import child_environment
 from . import sandbox
 
 ROOT = str(Path(__file__).resolve().parents[2])  # the folder that holds `dimrig`
@@ -306,7 +306,7 @@ def serve():
     """The answers' process: run the kept code, report what it defines, then answer calls
     until the grader closes the pipe."""
     from ..exercises import feedback
-    from ..lifetime import PARENT, die_with_parent
+    from ..infra.lifetime import PARENT, die_with_parent
 
     die_with_parent(os.environ.get(PARENT))
     requests = sys.stdin.buffer

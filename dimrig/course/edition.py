@@ -19,8 +19,8 @@ import sys
 import time
 from pathlib import Path
 
-from ..executors import make_executor
 from ..exercises import solutions
+from ..infra.executors import make_executor
 from .submission import REGISTRY
 
 BOOK = Path(__file__).resolve().parents[2] / "book"

@@ -18,10 +18,10 @@ import sys
 from pathlib import Path
 
 from .. import exercises
-from ..executors import ExecutorError, make_executor
 from ..exercises import feedback
 from ..exercises.feedback import points_text
 from ..exercises.registry import EXERCISES
+from ..infra.executors import ExecutorError, make_executor
 from . import gradescope, sandbox
 from .answers import Answers
 from .submission import REGISTRY, NotGradable, chapter_of, extract

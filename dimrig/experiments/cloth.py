@@ -5,32 +5,28 @@ import numpy as np
 
 from .. import _checks, run
 from ..loop import Converged
-from ..params import CLOTH_SPREADING, COLLABORATIVE
-from ..scenes import TABLE, TABLE_HALF, TABLE_TOP, table_targets
+from ..params import CLOTH_SPREADING, COLLABORATIVE, as_params
+from ..scenes import TABLE, TABLE_TOP, table_targets
 from ..tasks import Coverage, Symmetry
 from ..users import ScriptedUser
-from ..worlds import book_engine, engine_world
+from ..worlds import book_engine, engine_world, open_world
 from .control import experiment_controller
 
 CLOTH_SIZE = 0.5  # the paper's 10 x 10 Bullet units
 COVERED = 0.03  # a table target is covered within 3 cm of the 15 x 15 cloth (book/notes.md)
-# The paper's cloth, 45 x 45 nodes 1.1 cm apart, covering a target within 1 cm. With the 15 x 15
-# cloth's springs (40) and time step (1/240 s) it blows up in pybullet as it reaches the table
-# (measured 2026-12-14: strain 1300 ten commands in). Springs of 120 let it settle with no pair
-# past lambda. At 1/720 s a step (what --paper-scale ran until 2026-12-17) the cloth snags on
-# the table's corners and comes apart for a few iterations at a time; at 1/1440 s it stays whole,
-# and 8 + 4 sub-steps make a command cheaper than 12 + 18 at 1/720 s (the settings tried, their
-# cost and their tears: benchmarks/README.md, benchmarks/cloth_settings.py).
+# A cloth of 45 x 45 nodes 1.1 cm apart, covering a target within 1 cm (the paper's size,
+# `book/notes.md`), as `cloth_spreading(**PAPER_SCALE)`. pybullet's cloth that fine needs stiffer
+# springs and a shorter time step than the 15 x 15 one to reach the table whole: the settings
+# tried, their cost and their tears are in benchmarks/README.md (benchmarks/cloth_settings.py).
 PAPER_SCALE = dict(
     n=45,
     covered=0.01,
-    cloth=dict(stiffness=120.0, dt=1.0 / 1440.0, steps_per_command=8, settle_steps=4),
-)  # the experiment's size and coverage radius, and (`cloth`) the world's options apart
+    world_options=dict(stiffness=120.0, dt=1.0 / 1440.0, steps_per_command=8, settle_steps=4),
+)
 # The hanging cloth of Sections V.C and V.D on each engine (`collaborative_cloth` says why
 # pybullet's is stiffer and lighter than the spreading one; MuJoCo's edges keep their lengths)
 HANGING = {"bullet": dict(stiffness=100.0, mass=0.1), "mujoco": dict(mass=0.1)}
 SETTLE_SECONDS = 50 * 10 / 240  # simulated time to let the laid cloth drape: 15 x 15's 50 commands
-GRIPPER_RADIUS = 0.005
 
 
 def corner_patch(n, corner, pinch=2):
@@ -54,6 +50,7 @@ def corner_patch(n, corner, pinch=2):
 
 def cloth_spreading(
     *,
+    params=CLOTH_SPREADING,
     noise=0.0,
     iterations=400,
     seed=0,
@@ -63,65 +60,45 @@ def cloth_spreading(
     jitter=0.0,
     converge=False,
     model=None,
-    cloth=None,
+    world_options=None,
     engine=None,
     progress=None,
-    **controller,
 ):
-    """Spread a 0.5 m square cloth across a 0.4 m square table with two grippers.
+    """Spread a 0.5 m square cloth of n x n nodes across a 0.4 m square table with two grippers.
 
     The cloth starts flat, 3 cm above the table top and mostly off its near side (y < -0.2),
     and drapes over the edge when it settles; the grippers pinch the two corners of its far
-    edge, which is over the table, and the targets are the table top (`table_targets`).
+    edge, which is over the table, and the targets are the table top (`table_targets`), each
+    covered when a node is within `covered` metres.
 
-    The controller's parameters are `params.CLOTH_SPREADING`, varied by `controller` (k=7.0,
-    rotation=False, ...). Rotation is on, with the rotation columns of J scaled by 50
-    (Section V.B). Each gripper
-    holds the `pinch` x `pinch` nodes at its corner (`corner_patch`) and sits at their
-    centre, so Eq. 6's lever arms c(i, g) - v^g are the patch's half-spacing, not zero, and
-    turning a gripper moves the cloth: the rotation columns of J are non-zero and the
-    commands turn the grippers. With `pinch=1` a gripper sits on its one node, the lever arm
-    is zero, and so are the rotation columns: rotation then does nothing (but amplify
-    sensor noise, scaled by 50). `rotation=False` leaves rotation out.
-
-    The paper's beta, 100 /unit -> 2000 /m, stops a gripper 0.35 mm from the table, and with
-    steps of 2 mm (alpha * beta = 4) the grippers oscillate: with `beta=2000.0` we measured
-    their heights turning back 345 times in 400 iterations (71 at 400 /m) and a gripper
-    coming within 0.05 mm of the table top (1.7 mm at 400 /m). 400 /m with alpha = 2 mm keeps
-    alpha * beta < 1 (chapter 6). A target is covered when
-    a node is within 3 cm: our 15 x 15 nodes are 3.6 cm apart (the paper's 45 x 45, 1.1 cm,
-    with 1 cm). 400 iterations by default. `jitter` (metres) moves
-    where the cloth is laid, drawn from `seed`. `model` names the Jacobian model
-    (`experiments.control`: None, the paper's at rate k; "fit", "ucb1", "kalman"; a learning
-    model's spec, or a list of them for a bandit over models). `cloth`, a dict, goes to
-    `BulletCloth` (its mass, stiffness, and the world's dt, steps_per_command, settle_steps):
-    `PAPER_SCALE` holds the paper's 45 x 45 cloth, `cloth_spreading(**PAPER_SCALE)`.
-    `engine` is the simulator: "bullet" (`worlds.BulletCloth`) or "mujoco"
-    (`worlds.MujocoCloth`, whose options `cloth` then gives), None the book's
-    (`worlds.book_engine`); the controller, the task and
-    the loop are the same.
-    The step clamp counts a radian of gripper rotation as `radian_length` metres, by default
-    the paper's Bullet unit (`scenes.BULLET_UNIT`, 0.05 m: its clamp took one norm over Bullet
-    units and radians); 1.0 takes the norm over metres and radians, as printed. With
-    `converge=True` the run goes on until the coverage stops improving (`loop.Converged`:
-    less than 1 point gained over the last 100 iterations), `iterations` then being a cap.
-    Returns the History, whose `coverage` is the fraction of the table's targets covered.
+    `params` are the controller's parameters (`params.ControllerParams`, or a dict of the
+    fields that vary the preset): by default `params.CLOTH_SPREADING`, which says why its
+    beta and its rotation differ from the paper's printed values. Each gripper holds the
+    `pinch` x `pinch` nodes at its corner (`corner_patch`) and sits at their centre, so that
+    Eq. 6's lever arms are not zero and turning a gripper moves the cloth; with `pinch=1` the
+    rotation columns of J are zero and rotation does nothing. `jitter` (metres) moves where
+    the cloth is laid, drawn from `seed`. `model` names the Jacobian model
+    (`experiments.control`). `engine` is the simulator ("bullet": `worlds.BulletCloth`,
+    "mujoco": `worlds.MujocoCloth`, None: the book's), `world_options` its other keywords (a
+    dict: mass, stiffness, dt, ...; `PAPER_SCALE` holds the paper's 45 x 45 cloth). With
+    `converge=True` the run goes on until the coverage stops improving (`loop.Converged`),
+    `iterations` then being a cap. Returns the History, whose `coverage` is the fraction of the
+    table's targets covered.
     """
-    params = CLOTH_SPREADING.varied(**controller)
+    params = as_params(params, CLOTH_SPREADING)
     task = Coverage(table_targets(), covered=covered)
     grasp = [corner_patch(n, corner, pinch) for corner in (n * (n - 1), n * n - 1)]  # far edge
-    corner = (-CLOTH_SIZE / 2, -0.6)
-    with engine_world("cloth", engine)(
+    scene = dict(
         n=n,
         size=CLOTH_SIZE,
         grasp=grasp,
         table=TABLE,
-        corner=corner,
+        corner=(-CLOTH_SIZE / 2, -0.6),
         height=TABLE_TOP + 0.03,
         seed=seed,
         jitter=jitter,
-        **(cloth or {}),
-    ) as world:
+    )
+    with open_world(engine_world("cloth", engine), world_options, **scene) as world:
         settle(world, settle_commands(world))
         controller = experiment_controller(world, params, model, seed=seed)
         stop = Converged() if converge else None
@@ -150,23 +127,21 @@ def settle(world, commands):
         world.move_grippers(still)
 
 
-def table_clearance(history, half=TABLE_HALF, top=TABLE_TOP, gripper_radius=GRIPPER_RADIUS):
-    """(T, G) the distance from each gripper's sphere to the table box, from the geometry
-    (negative inside it): an independent check of Bullet's closest points."""
-    centres = history.gripper_poses[:, :, :3, 3]
-    low = np.array([-half, -half, 0.0])
-    high = np.array([half, half, top])
-    outside = np.linalg.norm(np.maximum(np.maximum(low - centres, centres - high), 0.0), axis=-1)
-    inside = np.minimum(np.max(np.maximum(low - centres, centres - high), axis=-1), 0.0)
-    return outside + inside - gripper_radius
-
-
 def _corners(n):
     """Node indices of the cloth's corners: (near left, far left, near right, far right)."""
     return 0, n * (n - 1), n - 1, n * n - 1
 
 
-def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, engine=None, **controller):
+def collaborative_cloth(
+    n=14,
+    height=0.8,
+    *,
+    params=COLLABORATIVE,
+    pinch=1,
+    model=None,
+    world_options=None,
+    engine=None,
+):
     """The set-up of Sections V.C and V.D: (world, task, controller).
 
     A 0.5 m cloth of n x n nodes held flat in the air at its four corners, and left to
@@ -176,38 +151,28 @@ def collaborative_cloth(n=14, height=0.8, *, pinch=1, model=None, engine=None, *
     the floor, far below: at beta = 200 /m its gamma is e^-160. No avoidance between grippers
     (the paper's hand-off needs them to meet). Close the world when done (`with world:`).
 
-    The controller's parameters are `params.COLLABORATIVE`, varied by `controller`
-    (correction=False, rotation=True, ...), and `model` names its Jacobian model, one that
-    learns nothing (a run with a user refuses one that learns; `experiments.control`).
-    Translation only, a departure from Section V.C
-    (which used rotation, unscaled). Each gripper starts on its corner node alone
-    (`pinch=1`), where its rotation columns are zero;
-    after the re-grasps of `folding_plan` it holds two or four nodes, and they are not. We
-    measured the paper's way, `collaborative_folding(rotation=True)`: the same run until the
-    first re-grasp, then rho at the ends of the user's next two pauses is 7.6 and 15.3 m,
-    against 1.4 and 2.0 m translating. (Stretching, with no re-grasp, is the same either
-    way.) Grippers that pinch 2 x 2 nodes from the start (`pinch=2`), as the spreading ones
-    do, make pybullet's hanging cloth come apart when the user pulls: Section V.D's largest
-    strain passes 4, with or without rotation and with or without Algorithm 1 (1.2 on one
-    node without Algorithm 1). Both options stay, to measure that.
-
-    The cloth is stiffer and lighter than the spreading one (springs 100, not 40; 0.1 kg,
-    not 0.2): hung from its corners, the default cloth sags by 19 % strain, far past
-    lambda, and Algorithm 1 then fights the sag all the time (we measured the robot drifting
-    6 cm off its mirror image in the second fold). Lying on the table, the stiffer cloth's
-    contacts go unstable in pybullet, so spreading keeps the default. `engine` is the
-    simulator, None the book's (`worlds.book_engine`); MuJoCo's cloth is as light (`HANGING`).
+    `params` are the controller's parameters (`params.ControllerParams`, or a dict of the
+    fields that vary the preset): by default `params.COLLABORATIVE`, translation only, a
+    departure from Section V.C, which used rotation (`book/notes.md` has what rotation does to
+    the folds here). `model` names its Jacobian model, one that learns nothing (a run with a
+    user refuses one that learns; `experiments.control`). Each gripper starts holding the
+    `pinch` x `pinch` nodes at its corner (`corner_patch`). The cloth hangs from its corners,
+    so it is stiffer and lighter than the spreading one (`HANGING`, per engine), or it would
+    sag past lambda and Algorithm 1 would fight the sag all the time; `world_options` (a dict)
+    change the world's keywords from there. `engine` is the simulator, None the book's
+    (`worlds.book_engine`).
     """
-    params = COLLABORATIVE.varied(**controller)
+    params = as_params(params, COLLABORATIVE)
     engine = engine or book_engine()
-    world = engine_world("cloth", engine)(
+    scene = dict(
         n=n,
         size=CLOTH_SIZE,
         grasp=[corner_patch(n, corner, pinch) for corner in _corners(n)],
         corner=(-CLOTH_SIZE / 2, -CLOTH_SIZE / 2),
         height=height,
-        **HANGING[engine],
     )
+    options = HANGING[engine] | (world_options or {})
+    world = open_world(engine_world("cloth", engine), options, **scene)
     try:
         task = Symmetry(world.rest_points, plane_point=[0, 0, height], plane_normal=[1, 0, 0])
         settle(world, 50)
@@ -263,55 +228,35 @@ def folding_plan(n=14, height=0.8, size=CLOTH_SIZE, pause=40):
 
 def collaborative_folding(
     *,
+    params=COLLABORATIVE,
     user=None,
     iterations=2000,
     seed=0,
     n=14,
     pause=40,
     speed=0.003,
+    pinch=1,
+    model=None,
+    world_options=None,
     engine=None,
     progress=None,
-    **cloth,
 ):
     """Fold a cloth twice with a user, by symmetry preservation (Section V.C).
 
-    The set-up is `collaborative_cloth`. `user=None` is the `ScriptedUser` with
-    `folding_plan`, its moves at `speed` metres an iteration and each followed by `pause`
-    iterations, run through to the hand-off (`iterations` is only a bound: the user decides);
-    any object with `n_grippers`, `done` and `twists(world)` can take its place. `cloth` are
-    `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch, model: translation only by
-    default, and its docstring says why). Returns the History; its rows have every gripper,
-    the user's first.
+    The set-up is `collaborative_cloth`, to which `params`, `pinch`, `model`, `world_options`
+    and `engine` go. `user=None` is the `ScriptedUser` with `folding_plan`, its moves at
+    `speed` metres an iteration and each followed by `pause` iterations, run through to the
+    hand-off (`iterations` is only a bound: the user decides); any object with `n_grippers`,
+    `done` and `twists(world)` can take its place. Returns the History; its rows have every
+    gripper, the user's first.
     """
     if user is None:
         user = ScriptedUser(folding_plan(n, pause=pause), speed=speed)
-    world, task, controller = collaborative_cloth(n, engine=engine, **cloth)
+    world, task, controller = collaborative_cloth(
+        n, params=params, pinch=pinch, model=model, world_options=world_options, engine=engine
+    )
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)
-
-
-def symmetry_recovery(errors):
-    """Section V.D's "the symmetry preservation is re-established", measured on a run's rho:
-    (end / start, the share of the rise to its peak undone by the end, a verdict). We call it
-    re-established when rho ends within twice its start, mostly re-established when at least
-    90 % of the rise is undone but not that, and not re-established otherwise.
-
-    >>> symmetry_recovery([0.1, 2.0, 0.15])[2]
-    're-established'
-    """
-    errors = _checks.finite_array(errors, "errors")
-    if errors.ndim != 1 or len(errors) < 2 or errors[0] <= 0:
-        raise ValueError("errors must be a run's rho, at least two values, starting above 0")
-    ratio = errors[-1] / errors[0]
-    rise = errors.max() - errors[0]
-    undone = (errors.max() - errors[-1]) / rise if rise > 0 else 1.0
-    if ratio <= 2.0:
-        verdict = "re-established"
-    elif undone >= 0.9:
-        verdict = "mostly re-established"
-    else:
-        verdict = "not re-established"
-    return float(ratio), float(undone), verdict
 
 
 def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
@@ -329,19 +274,29 @@ def stretching_plan(pull=0.15, height=0.8, size=CLOTH_SIZE, pause=40):
 
 
 def stretching_compensation(
-    *, correction=True, iterations=2000, seed=0, n=14, engine=None, progress=None, **cloth
+    *,
+    params=COLLABORATIVE,
+    iterations=2000,
+    seed=0,
+    n=14,
+    pinch=1,
+    model=None,
+    world_options=None,
+    engine=None,
+    progress=None,
 ):
     """The user pulls the cloth past what it allows (Section V.D, Fig. 8).
 
-    The set-up of `collaborative_cloth`, with the same symmetry task; the user follows
-    `stretching_plan`. With the correction (Algorithm 1) the robot's far
-    gripper gives way toward the centre instead of mirroring the pull; `correction=False`
-    leaves Algorithm 1 out, and the cloth overstretches. History.stretch is the largest
-    strain. `cloth` are `collaborative_cloth`'s keywords (k, lam, alpha, rotation, pinch,
-    model). The
-    whole plan takes about 200 iterations, a few seconds (`iterations` is only a bound).
+    The set-up of `collaborative_cloth` (to which `params`, `pinch`, `model`, `world_options`
+    and `engine` go), with the same symmetry task; the user follows `stretching_plan`, about
+    200 iterations (`iterations` is only a bound). With the correction (Algorithm 1, the
+    preset's) the robot's far gripper gives way toward the centre instead of mirroring the
+    pull; `params={"correction": False}` leaves Algorithm 1 out, and the cloth overstretches.
+    History.stretch is the largest strain.
     """
     user = ScriptedUser(stretching_plan(), speed=0.003)
-    world, task, controller = collaborative_cloth(n, correction=correction, engine=engine, **cloth)
+    world, task, controller = collaborative_cloth(
+        n, params=params, pinch=pinch, model=model, world_options=world_options, engine=engine
+    )
     with world:
         return run(world, task, controller, iterations, seed=seed, user=user, progress=progress)

@@ -15,7 +15,6 @@ Every experiment that runs a Controller takes `model=`, and hands it here:
 """
 
 from .. import tuning
-from ..arm import ArmController
 from ..controller import Controller
 from ..interfaces import JacobianModel
 from ..models import AdaptiveJacobian, LeastSquaresJacobian
@@ -31,18 +30,11 @@ OPTIONS = {
 }
 
 
-def experiment_controller(world, params, model=None, *, seed=0, user_grippers=0, arm=False):
-    """The controller of an experiment on `world`: `Controller.for_world` with the preset
-    `params` (the controller's parameters, varied by the experiment's keywords), driving with
-    the model that `model` names (`model_from_spec`, None: the paper's), for the grippers
-    after the first `user_grippers` (a user's). `arm=True`: an `arm.ArmController` for an arm
-    world, commanding its joints."""
-    if arm:
-        if user_grippers:
-            raise ValueError("user_grippers: an arm's controller moves the arm's one gripper")
-        controller = ArmController.for_world(world, params)
-    else:
-        controller = Controller.for_world(world, params, user_grippers=user_grippers)
+def experiment_controller(world, params, model=None, *, seed=0, user_grippers=0):
+    """The controller of an experiment on `world`: `Controller.for_world` with `params` (the
+    controller's parameters), driving with the model that `model` names (`model_from_spec`,
+    None: the paper's), for the grippers after the first `user_grippers` (a user's)."""
+    controller = Controller.for_world(world, params, user_grippers=user_grippers)
     if model is not None:
         controller.model = model_from_spec(model, controller.model, seed)
     return controller

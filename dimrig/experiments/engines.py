@@ -6,7 +6,7 @@ senses its points, and reports numbers that say how the object responds. The sam
 import numpy as np
 
 from ..jacobian import geodesic_distances
-from ..scenes import ROPE_START
+from ..scenes import ROPE_START, grid_edges
 from ..stretching import StretchLimits
 from ..tuning import FittedK
 from ..worlds import engine_world
@@ -45,7 +45,7 @@ def rope_probe(engine, seed=0, **rope):
         gaps = np.linalg.norm(np.diff(world.sense_points(), axis=0), axis=1)
         follow_k, strain = follow_rate(world, [0.0, 0.003, 0.0, 0.0, 0.0, 0.0], 33)
         return {
-            "settled_gap": float(gaps.mean() / world.segment - 1.0),
+            "settled_gap": float(gaps.mean() / world.layout.segment - 1.0),
             "follow_k": follow_k,
             "drag_strain": strain,
         }
@@ -61,7 +61,7 @@ def cloth_probe(engine, n=15, seed=0, **cloth):
     than itself, one corner dragged 5 cm sideways in 2 mm steps, the rate of `follow_rate`
     (how friction and shear spread a pull). `cloth` are the world's options."""
     make = engine_world("cloth", engine)
-    edges = _grid_edges(n)
+    edges = grid_edges(n)
     results = {}
     corners = [[n * (n - 1)], [n * n - 1]]
     with make(n=n, size=0.5, grasp=corners, height=0.8, seed=seed, **cloth) as world:
@@ -81,11 +81,3 @@ def cloth_probe(engine, n=15, seed=0, **cloth):
         settle(world, 5)
         results["follow_k"], _ = follow_rate(world, [0.0, 0.002, 0.0, 0.0, 0.0, 0.0], 25)
     return results
-
-
-def _grid_edges(n):
-    """(E, 2) the neighbouring nodes of an n x n grid, along its rows and its columns."""
-    nodes = np.arange(n * n).reshape(n, n)
-    along = np.c_[nodes[:, :-1].ravel(), nodes[:, 1:].ravel()]
-    across = np.c_[nodes[:-1, :].ravel(), nodes[1:, :].ravel()]
-    return np.vstack([along, across])

@@ -3,7 +3,7 @@
 import numpy as np
 
 from .. import geodesic_distances, run, worlds
-from ..params import PLANAR_WINDING
+from ..params import PLANAR_WINDING, as_params
 from ..scenes import DISC, winding_targets
 from ..tasks import Coverage
 from .control import experiment_controller
@@ -11,6 +11,7 @@ from .control import experiment_controller
 
 def planar_winding(
     *,
+    params=PLANAR_WINDING,
     noise=0.0,
     iterations=300,
     seed=0,
@@ -19,19 +20,23 @@ def planar_winding(
     length=1.0,
     covered=0.015,
     model=None,
+    world_options=None,
     progress=None,
-    **controller,
 ):
     """Wind a planar rope around a disc with one gripper at its end: Section V.A in 2D.
 
-    The controller's parameters are `params.PLANAR_WINDING` (the paper's in metres;
-    translation only, as the paper found rotation unhelpful for the rope), varied by
-    `controller` (k=4.0, ...), and `model` names its Jacobian model (`experiments.control`;
-    None, the paper's at rate k). 300 iterations by default. Returns the run's History.
+    `params` are the controller's parameters (`params.ControllerParams`, or a dict of the
+    fields that vary the preset): by default `params.PLANAR_WINDING`, the paper's in metres,
+    translation only, as the paper found rotation unhelpful for the rope. `model` names its
+    Jacobian model (`experiments.control`; None, the paper's at rate k). The world is a
+    `worlds.PlanarRope` of `n` nodes and `length` metres, `world_options` its other keywords
+    (a dict: friction, bending_stiffness, ...). Returns the run's History.
     """
-    world = worlds.PlanarRope(n=n, length=length, obstacles=[disc], seed=seed)
+    params = as_params(params, PLANAR_WINDING)
+    scene = dict(n=n, length=length, obstacles=[disc], seed=seed)
+    world = worlds.open_world(worlds.PlanarRope, world_options, **scene)
     task = Coverage(winding_targets(disc), covered=covered)
-    robot = experiment_controller(world, PLANAR_WINDING.varied(**controller), model, seed=seed)
+    robot = experiment_controller(world, params, model, seed=seed)
     return run(world, task, robot, iterations, noise=noise, seed=seed, progress=progress)
 
 

@@ -4,7 +4,7 @@ Each figure of the paper is listed here with its caption, the runs it needs and 
 drawn from them; each group's runs and drawing are in its module (planar: Fig. 1; rope:
 Figs. 2-4; cloth: Figs. 5 and 7, with cloth_clamp, the clamp's units, and cloth_stops, why
 the 45 x 45 cloth stops short; users: Figs. 6 and 8; beyond: ext1 and ext2; jacobians: ext3;
-engines: ext4), the command line in `cli`. Runs are `dimrig.runs.Run`s: cached by a hash of
+engines: ext4), the command line in `cli`. Runs are `dimrig.infra.runs.Run`s: cached by a hash of
 everything that determines them, computed on a process pool (or Dask) with a progress bar,
 so that an interrupted `make figures` resumes where it stopped and a second one only
 redraws. Curves are over several seeds (`figure_runs.SEEDS`): the sensor noise differs by
@@ -40,12 +40,10 @@ from .rope import (
     fig2_runs,
     fig3_runs,
     fig4_runs,
-    race,
-    winding_speed,
 )
 from .users import draw_fig6, draw_fig8, fig6_runs, fig8_runs
 
-__all__ = ["FD_SEEDS", "FIGURES", "JITTER", "SEEDS", "Figure", "main", "race", "winding_speed"]
+__all__ = ["FD_SEEDS", "FIGURES", "JITTER", "SEEDS", "Figure", "main"]
 
 
 @dataclass(frozen=True)

@@ -3,13 +3,14 @@ measured (ext2, chapter 11)."""
 
 import numpy as np
 
-from ..runs import Run
-from .figure_runs import FD_SEEDS, SEEDS, rope_run, spreading_run
+from ..infra.runs import Run
+from ..params import CLOTH_SPREADING, ROPE_WINDING
+from .figure_runs import FD_SEEDS, SEEDS, rope_run, spreading_run, varied
 from .output import median_range, save
 
 TUNERS = ["fit", "ucb1", "kalman"]  # the models that choose k (`experiments.control`)
-ROPE_KS = [4.0, 10.0, 40.0]  # Fig. 3's lowest and highest, and the paper's
-CLOTH_KS = [3.5, 7.0, 14.0, 28.0]  # around the paper's 14 /m
+ROPE_KS = [4.0, ROPE_WINDING.k, 40.0]  # Fig. 3's lowest and highest, and the paper's
+CLOTH_KS = [CLOTH_SPREADING.k * f for f in (0.25, 0.5, 1.0, 2.0)]  # around the paper's
 
 
 def tuning_runs(quick):
@@ -17,21 +18,21 @@ def tuning_runs(quick):
     started at the experiment's own k, where it starts at all)."""
     seeds = SEEDS[quick]
     rope = {
-        ("rope", k, s): rope_run(quick, seed=s, **_chosen(k))
+        ("rope", k, s): rope_run(quick, seed=s, **_chosen(k, ROPE_WINDING))
         for k in ROPE_KS + TUNERS
         for s in seeds
     }
     cloth = {
-        ("cloth", k, s): spreading_run(quick, seed=s, **_chosen(k))
+        ("cloth", k, s): spreading_run(quick, seed=s, **_chosen(k, CLOTH_SPREADING))
         for k in CLOTH_KS + TUNERS
         for s in seeds
     }
     return rope | cloth
 
 
-def _chosen(k):
+def _chosen(k, preset):
     """The experiment's arguments for a curve: a fixed k, or the model that tunes it."""
-    return {"model": k} if isinstance(k, str) else {"k": k}
+    return {"model": k} if isinstance(k, str) else varied(preset, k=k)
 
 
 def _label(k):
@@ -100,7 +101,8 @@ def draw_ext1(out, quick, results):
     differs = (
         f"not in the paper; on the cloth the best fixed k is {fixed[1]:g} /m (final coverage "
         f"{median_range(fixed[4], 0, 100)} %), against "
-        f"{median_range(cloth[14.0][4], 0, 100)} % at the paper's 14 /m"
+        f"{median_range(cloth[CLOTH_SPREADING.k][4], 0, 100)} % at the paper's "
+        f"{CLOTH_SPREADING.k:g} /m"
     )
     return [png, data, table], shows, differs
 

@@ -6,8 +6,8 @@ import sys
 from importlib import resources
 from pathlib import Path
 
-from ..executors import ExecutorError, make_executor
-from ..runs import Cache, RunsFailed, cached, compute, package_version
+from ..infra.executors import ExecutorError, make_executor
+from ..infra.runs import Cache, RunsFailed, cached, compute, package_version
 from ..worlds import ENGINES, book_engine, installed
 from . import FIGURES
 from .output import torn

@@ -6,8 +6,8 @@ from functools import partial
 
 import numpy as np
 
-from ..experiments.cloth import COVERED, PAPER_SCALE, table_clearance
-from ..loop import Converged
+from ..analysis import COVERS, convergence, table_clearance
+from ..experiments.cloth import COVERED, PAPER_SCALE
 from ..scenes import TABLE_BOX, TABLE_HALF, TABLE_TOP, table_targets
 from .figure_runs import (
     PAPER_CAP,
@@ -21,7 +21,6 @@ from .figure_runs import (
 from .output import bands, engine_title, median_range, save
 
 fig5_runs = every_seed(spreading_run)  # the same runs as Fig. 7's 0 mm
-COVERS = 0.85  # a cloth covers the table, as the paper's did, when 85 % of its targets are
 PAPER_STEM = (
     "-paper-scale"  # the files of the --paper-scale figures: fig5-cloth-spreading-paper-scale.png
 )
@@ -38,31 +37,6 @@ def paper_scale_run(quick, noise=0.0, seed=0, **options):
         converge=True,
         **PAPER_SCALE,
         **options,
-    )
-
-
-def convergence(histories):
-    """The sentence on how a figure's runs (their Histories) ended, by the book's one rule
-    (`loop.Converged`): where each run to convergence stopped, or whether fixed-length runs
-    had converged."""
-    rule = Converged()
-    said = (
-        f"converged meaning that, once it has gained {100 * rule.gain:.0f} point on its start, "
-        f"the best coverage of the last {rule.window} iterations is less than "
-        f"{100 * rule.gain:.0f} point above the best before them"
-    )
-    ends = [rule.at(h.coverage) for h in histories]
-    lengths = [len(h) for h in histories]
-    if all(end == length for end, length in zip(ends, lengths, strict=True)):
-        return f"every run stopped when it converged ({said}), at iterations " + ", ".join(
-            str(length) for length in lengths
-        )
-    converged = [end for end in ends if end is not None]
-    return (
-        f"{len(converged)} of {len(histories)} runs had converged by their {max(lengths)} "
-        f"iterations ({said}"
-        + (f"; at iterations {', '.join(map(str, converged))}" if converged else "")
-        + ")"
     )
 
 

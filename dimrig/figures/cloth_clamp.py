@@ -6,20 +6,20 @@ from functools import partial
 
 import numpy as np
 
-from ..scenes import BULLET_UNIT
-from .cloth import COVERS, PAPER_STEM, convergence, paper_scale_run
-from .figure_runs import CLAMP_PAPER_SEEDS, SEEDS, by_value, spreading_run
+from ..analysis import COVERS, convergence
+from ..params import CLOTH_SPREADING
+from .cloth import PAPER_STEM, paper_scale_run
+from .figure_runs import CLAMP_PAPER_SEEDS, SEEDS, by_value, spreading_run, varied
 from .output import bands, median_range
 
-RADIAN_LENGTHS = (BULLET_UNIT, 1.0)  # the clamp's radian: the paper's 5 cm (default), 1 m
+# the clamp's radian: the preset's, the paper's Bullet unit of 5 cm, and 1 m
+RADIAN_LENGTHS = (CLOTH_SPREADING.radian_length, 1.0)
 
 
 def _clamped(make, quick, seeds):
     """Runs of `make` with each clamp; the default's runs are those of Figs. 5 and 7."""
     return {
-        (length, seed): make(
-            quick, seed=seed, **({} if length == BULLET_UNIT else {"radian_length": length})
-        )
+        (length, seed): make(quick, seed=seed, **varied(CLOTH_SPREADING, radian_length=length))
         for length in RADIAN_LENGTHS
         for seed in seeds[quick]
     }
@@ -72,7 +72,8 @@ def draw_clamp(out, quick, results, *, stem="", seeds=SEEDS):
     shows = (
         f"cloth {n} x {n}, median (range) over {len(seeds)} seeds; " + "; ".join(said)
     ) + f"; {convergence(histories)}"
-    gained = np.median(coverage[BULLET_UNIT][:, -1]) - np.median(coverage[1.0][:, -1])
+    ours = coverage[CLOTH_SPREADING.radian_length]
+    gained = np.median(ours[:, -1]) - np.median(coverage[1.0][:, -1])
     differs = (
         f"the paper's clamp took one norm over Bullet units (5 cm) and radians; ours, in metres, "
         f"counts a radian as 5 cm too by default (`radian_length`); counting it as 1 m instead "

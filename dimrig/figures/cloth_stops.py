@@ -3,11 +3,11 @@ paper's lambda and with Algorithm 1 all but off, and how each run's grippers end
 
 import numpy as np
 
-from ..experiments.cloth_analysis import stall
+from ..analysis import stall
 from ..params import CLOTH_SPREADING
 from ..scenes import TABLE_TOP
 from .cloth import paper_scale_run
-from .figure_runs import PAPER_SEEDS, held
+from .figure_runs import PAPER_SEEDS, held, varied
 from .output import save
 
 LOOSE_LAMBDA = 0.05  # metres: ten times the paper's lambda, so that Algorithm 1 corrects ~nothing
@@ -18,7 +18,9 @@ def lambda_paper_runs(quick):
     seed = PAPER_SEEDS[quick][0]
     return {
         CLOTH_SPREADING.lam: paper_scale_run(quick, seed=seed),
-        LOOSE_LAMBDA: paper_scale_run(quick, seed=seed, lam=LOOSE_LAMBDA),
+        LOOSE_LAMBDA: paper_scale_run(
+            quick, seed=seed, **varied(CLOTH_SPREADING, lam=LOOSE_LAMBDA)
+        ),
     }
 
 

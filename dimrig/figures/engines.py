@@ -4,8 +4,8 @@ beside what the engines' probes measure of each physical difference that remains
 
 import numpy as np
 
-from ..runs import Run
-from .cloth import COVERS
+from ..analysis import claims
+from ..infra.runs import Run
 from .figure_runs import SEEDS, rope_run, spreading_run
 from .output import median_range, save
 
@@ -57,36 +57,6 @@ def saved_curves(arrays):
         for task, noise in PANELS
         for engine in ENGINES
     }
-
-
-def claims(curves):
-    """Which of the paper's claims hold, from {(task, engine, noise): (errors, coverage)},
-    each (seeds, iterations) (`saved_curves`): {(claim, engine): (holds, what was measured)}.
-    Fig. 2: the rope winds around the cylinder, rho ending below its start in every seed;
-    Fig. 5: for low noise the cloth covers the table (`cloth.COVERS` of its targets) in every
-    seed; Fig. 7: higher noise makes it diverge, some run at 20 mm ending with rho above its
-    start."""
-    verdicts = {}
-    for engine in ENGINES:
-        errors, _ = curves["rope", engine, 0.0]
-        fell = int(np.sum(errors[:, -1] < errors[:, 0]))
-        verdicts["fig2", engine] = (
-            fell == len(errors),
-            f"rho fell in {fell} of {len(errors)} seeds",
-        )
-        _, coverage = curves["cloth", engine, 0.0]
-        covers = int(np.sum(coverage[:, -1] >= COVERS))
-        verdicts["fig5", engine] = (
-            covers == len(coverage),
-            f"{covers} of {len(coverage)} seeds covered {100 * COVERS:.0f} % of the table",
-        )
-        errors, _ = curves["cloth", engine, NOISE]
-        diverged = int(np.sum(errors[:, -1] > errors[:, 0]))
-        verdicts["fig7", engine] = (
-            diverged > 0,
-            f"{diverged} of {len(errors)} runs at {1000 * NOISE:.0f} mm ended above their start",
-        )
-    return verdicts
 
 
 def draw_ext4(out, quick, results):

@@ -1,5 +1,5 @@
-"""The runs behind the figures: the seeds, the runs' lengths, and the `dimrig.runs.Run`s of the
-experiments that several figures share.
+"""The runs behind the figures: the seeds, the runs' lengths, and the `dimrig.infra.runs.Run`s
+of the experiments that several figures share.
 
 Curves are over several seeds: the sensor noise differs by seed, and so does where the
 object is first laid (`JITTER`, a few millimetres), so that noise-free runs vary too.
@@ -7,7 +7,7 @@ object is first laid (`JITTER`, a few millimetres), so that noise-free runs vary
 
 import numpy as np
 
-from ..runs import Run
+from ..infra.runs import Run
 
 SEEDS = {False: [0, 1, 2, 3, 4], True: [0, 1]}  # full, quick: Figs. 2-5, 7 and ext1
 FD_SEEDS = {False: [0, 1, 2], True: [0, 1]}  # ext2: each of its studies restarts a world 60 times
@@ -17,36 +17,44 @@ CLAMP_PAPER_SEEDS = {False: [0, 1, 2], True: [0]}  # --paper-scale's clamp count
 # cap: full, quick
 PAPER_CAP = (2000, 120)
 JITTER = 0.005  # metres: where the object is laid, drawn per seed
-ITERATIONS = {"rope_winding": (800, 40), "cloth_spreading": (400, 120)}  # full, quick
+QUICK_ITERATIONS = {"rope_winding": 40, "cloth_spreading": 120}  # in full, the experiments' own
 
 
 def experiment_run(name, short, **kwargs):
-    """A Run of dimrig.experiments.<name> at the registry's own length for it (`ITERATIONS`,
-    full or `short`) unless `kwargs` give one, spelled out so that the cache key holds it."""
-    if name in ITERATIONS and "iterations" not in kwargs:
-        kwargs["iterations"] = ITERATIONS[name][bool(short)]
+    """A Run of dimrig.experiments.<name>: at the experiment's own length, or when `short` at
+    the registry's quick one (`QUICK_ITERATIONS`), unless `kwargs` give one."""
+    if short and name in QUICK_ITERATIONS and "iterations" not in kwargs:
+        kwargs["iterations"] = QUICK_ITERATIONS[name]
     return Run(f"dimrig.experiments:{name}", kwargs)
 
 
-def rope_run(quick, k=10.0, noise=0.0, seed=0, **options):
+def varied(preset, **changes):
+    """An experiment's arguments for its controller's parameters `preset` (a
+    `params.ControllerParams`) with `changes`: none where they change nothing, so that a run
+    at the preset is the same run (one cache entry) however a figure asks for it.
+
+    >>> from dimrig.params import ROPE_WINDING
+    >>> varied(ROPE_WINDING, k=10.0), varied(ROPE_WINDING, k=4.0)
+    ({}, {'params': {'k': 4.0}})
+    """
+    changes = {name: value for name, value in changes.items() if getattr(preset, name) != value}
+    preset.varied(**changes)  # unknown names refused
+    return {"params": changes} if changes else {}
+
+
+def rope_run(quick, noise=0.0, seed=0, **options):
     """A Run of experiments.rope_winding, the object laid within `JITTER` by the seed;
-    `options` are the experiment's other arguments (its `model`, for ext1 and ext3)."""
+    `options` are the experiment's other arguments (its `params`, its `model`)."""
     return experiment_run(
-        "rope_winding", quick, k=float(k), noise=float(noise), seed=seed, jitter=JITTER, **options
+        "rope_winding", quick, noise=float(noise), seed=seed, jitter=JITTER, **options
     )
 
 
-def spreading_run(quick, k=14.0, noise=0.0, seed=0, **options):
+def spreading_run(quick, noise=0.0, seed=0, **options):
     """A Run of experiments.cloth_spreading, the object laid within `JITTER` by the seed;
-    `options` are the experiment's other arguments (chapter 7 turns rotation off)."""
+    `options` are the experiment's other arguments (its `params`, its `model`)."""
     return experiment_run(
-        "cloth_spreading",
-        quick,
-        k=float(k),
-        noise=float(noise),
-        seed=seed,
-        jitter=JITTER,
-        **options,
+        "cloth_spreading", quick, noise=float(noise), seed=seed, jitter=JITTER, **options
     )
 
 

@@ -5,8 +5,8 @@ never spends minutes on a sweep that its reader did not ask for."""
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..notebook import PROJECT, test_mode
-from ..runs import cached, for_chapter
+from ..infra.notebook import PROJECT, test_mode
+from ..infra.runs import cached, for_chapter
 from ..worlds import ENGINES, book_engine
 
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..runs import Run
+from ..infra.runs import Run
 from .output import save
 
 

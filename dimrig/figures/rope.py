@@ -3,9 +3,10 @@ iteration for k, and for the sensor noise."""
 
 import numpy as np
 
+from ..analysis import race, winding_speed
 from ..params import ROPE_WINDING
 from ..scenes import CYLINDER, FLOOR, ROPE_RADIUS, cylinder_targets
-from .figure_runs import SEEDS, by_value, every_seed, rope_run
+from .figure_runs import SEEDS, by_value, every_seed, rope_run, varied
 from .output import bands, engine_title, listed, median_range, save
 
 fig2_runs = every_seed(rope_run)  # the same runs as Fig. 4's 0 mm
@@ -14,7 +15,7 @@ fig2_runs = every_seed(rope_run)  # the same runs as Fig. 4's 0 mm
 def draw_fig2(out, quick, results):
     """Fig. 2: snapshots of the rope winding around the cylinder (the first seed), a replay
     page, and its numbers over every seed."""
-    from ..experiments import cylinder_clearance
+    from ..analysis import cylinder_clearance
     from ..viz.replay import save_replay
     from ..viz.snapshots import snapshot_strip
 
@@ -64,39 +65,11 @@ def _ks(quick):
 
 
 def fig3_runs(quick):
-    return {(k, seed): rope_run(quick, k=k, seed=seed) for k in _ks(quick) for seed in SEEDS[quick]}
-
-
-def _reached(errors, floor, share):
-    """The first iteration at which rho has made `share` of the drop from its start down to
-    `floor`, or None if it never does."""
-    reached = np.flatnonzero(errors <= errors[0] - share * (errors[0] - floor))
-    return int(reached[0]) if len(reached) else None
-
-
-def winding_speed(curves, share):
-    """For Fig. 3: {k: [iteration per seed (None: never)]} at which rho has made `share` of the
-    drop from its start to the lowest median rho of any k: 0.5 for how fast it starts, 0.9 for
-    how fast it converges (the paper's "converged to the minimum error the fastest")."""
-    floor = min(np.median(values, axis=0).min() for values in curves.values())
     return {
-        k: [_reached(errors, floor, share) for errors in values] for k, values in curves.items()
+        (k, seed): rope_run(quick, seed=seed, **varied(ROPE_WINDING, k=k))
+        for k in _ks(quick)
+        for seed in SEEDS[quick]
     }
-
-
-def race(times):
-    """Who wins a race run over seeds: `times` maps a contender to its iterations per seed
-    (None: never got there). Returns (fastest, tied, every, some, never): the fastest by
-    median among those that get there in every seed, those whose seed-to-seed range overlaps
-    the fastest's (a tie), and who gets there in every seed, in some, in none."""
-    every = [k for k, each in times.items() if all(n is not None for n in each)]
-    some = [k for k, each in times.items() if k not in every and any(n is not None for n in each)]
-    never = [k for k, each in times.items() if all(n is None for n in each)]
-    if not every:
-        return None, [], every, some, never
-    fastest = min(every, key=lambda k: np.median(times[k]))
-    tied = [k for k in every if k != fastest and min(times[k]) <= max(times[fastest])]
-    return fastest, tied, every, some, never
 
 
 def at_clamp(histories, alpha=ROPE_WINDING.alpha):

@@ -3,7 +3,8 @@ compensation (chapter 9)."""
 
 import numpy as np
 
-from .figure_runs import experiment_run
+from ..params import COLLABORATIVE
+from .figure_runs import experiment_run, varied
 from .output import save
 
 # The scripted user's pace in Fig. 6, full and quick: (its pause after each move in
@@ -21,7 +22,9 @@ def fig8_runs(quick):
     """The stretching compensation, with the correction and without (one length only: the
     whole plan takes about 200 iterations)."""
     return {
-        flag: experiment_run("stretching_compensation", quick, correction=flag)
+        flag: experiment_run(
+            "stretching_compensation", quick, **varied(COLLABORATIVE, correction=flag)
+        )
         for flag in (True, False)
     }
 
@@ -124,8 +127,7 @@ def _most_stretched_side(history, size=0.5):
 
 def _fig8_differs(runs, n, size=0.5):
     """Section V.D's two claims against our runs: symmetry re-established, stretching held."""
-    from ..experiments import symmetry_recovery
-    from ..params import COLLABORATIVE
+    from ..analysis import symmetry_recovery
 
     rho = runs[True].errors
     pairs = len(_symmetry(runs[True]).match)

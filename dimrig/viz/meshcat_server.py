@@ -13,7 +13,7 @@ import os
 import tornado.web
 from meshcat.servers import zmqserver
 
-from ..lifetime import PARENT, die_with_parent
+from ..infra.lifetime import PARENT, die_with_parent
 
 PAGE = """<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>dimrig: live view</title>

@@ -15,6 +15,8 @@ import matplotlib.colors
 import meshcat
 import numpy as np
 
+from ..scenes import grid_triangles
+
 OBJECT = 0x2E9E44  # green, as in the paper's figures
 GRIPPER = 0x1F5FBF  # blue
 OBSTACLE = 0xAAAAAA
@@ -43,16 +45,6 @@ PAGE = """<!DOCTYPE html>
 <script>{player}</script>
 </body></html>
 """
-
-
-def grid_faces(n):
-    """The triangles (2 (n - 1)^2, 3) of an n x n grid of points laid row by row, such as
-    the cloth's nodes."""
-    i, j = np.meshgrid(np.arange(n - 1), np.arange(n - 1), indexing="ij")
-    corner = (i * n + j).ravel()
-    lower = np.c_[corner, corner + 1, corner + n + 1]
-    upper = np.c_[corner, corner + n + 1, corner + n]
-    return np.concatenate([lower, upper])
 
 
 def frame_camera(
@@ -185,7 +177,7 @@ def save_replay(
         low=low.tolist(),
         span=span.tolist(),
         poses=_base64(np.transpose(poses, (0, 1, 3, 2)).astype("<f4")),  # column-major
-        faces=None if grid is None else grid_faces(grid).ravel().tolist(),
+        faces=None if grid is None else grid_triangles(grid).ravel().tolist(),
         radius=radius,
         gripper_size=0.03,
         cylinders=[list(map(float, c)) for c in cylinders],

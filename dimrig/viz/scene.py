@@ -20,7 +20,7 @@ import meshcat.geometry as g
 import meshcat.transformations as tf
 import numpy as np
 
-from ..lifetime import child_environment
+from ..infra.lifetime import child_environment
 from .replay import GRIPPER, OBJECT, OBSTACLE, TABLE_COLOR, frame_camera, in_view
 
 MARGIN = 0.1  # the view is framed anew when a point comes within a tenth of its edge

@@ -75,6 +75,7 @@ __all__ = [
     "engine_line",
     "engine_world",
     "installed",
+    "open_world",
     "use_engine",
 ]
 
@@ -141,7 +142,11 @@ def engine_line(engine=None):
 def engine_world(kind, engine=None):
     """The world class of `engine` for `kind` ("rope", "cloth" or "arm"); `engine` None is the
     book's (`book_engine`). The engines' worlds of one kind take the same arguments for the
-    same scene.
+    same scene, those of its layout (`worlds.layout`): a rope world `rope_layout`'s (n,
+    length, radius, grasp, cylinder, seed, then by keyword start and jitter; the arm's adds
+    its base), a cloth world `cloth_layout`'s (n, size, grasp, table, seed, then height,
+    corner and jitter), each then its engine's own options by keyword (mass, friction, dt,
+    ...: its world_options). tests/test_interfaces.py holds every engine to it.
 
     >>> engine_world("rope", "mujoco").__name__
     'MujocoRope'
@@ -158,6 +163,24 @@ def engine_world(kind, engine=None):
         why = " (its KUKA iiwa is pybullet's model)" if kind == "arm" else ""
         raise ValueError(f"the {kind} runs on {' and '.join(has)} only{why}, not on {engine.title}")
     return _world_class(engine.worlds[kind])
+
+
+def open_world(world_class, world_options, **settings):
+    """A `world_class` built with an experiment's `settings` (its scene: the grasp, the
+    obstacles, the seed) and the caller's `world_options` (a dict of the world's other
+    keywords: its mass, stiffness, time step), which may not reset a setting."""
+    world_options = {} if world_options is None else world_options
+    if not isinstance(world_options, dict):
+        raise ValueError(
+            "world_options must be a dict of the world's keywords, got "
+            f"{type(world_options).__name__}"
+        )
+    clash = sorted(set(world_options) & set(settings))
+    if clash:
+        raise ValueError(
+            f"world_options: {', '.join(clash)} set by the experiment itself (its own arguments)"
+        )
+    return world_class(**settings, **world_options)
 
 
 def _missing(name, package, extra):
@@ -190,7 +213,7 @@ def _requires(name):
 
 def _world_class(name):
     """Import and return world class `name`, or raise EngineMissing. Each import is written
-    out, so that a run's cache key (`dimrig.runs` follows import statements) covers the code
+    out, so that a run's cache key (`dimrig.infra.runs` follows import statements) covers the code
     of every world an experiment may build."""
     package, extra = _requires(name)
     if package is not None and find_spec(package) is None:

@@ -13,7 +13,8 @@ import pybullet_data
 
 from .. import _checks
 from ..interfaces import JOINTS
-from .bullet import bullet_quaternion, pose_matrix
+from ..kinematics import quaternion_from_rotation
+from .bullet import pose_matrix
 from .rope import BulletRope
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # the gripper pointing down at the table
@@ -59,7 +60,7 @@ class ArmRope(BulletRope):
             self.arm,
             self.end,
             list(position),
-            bullet_quaternion(DOWN),
+            quaternion_from_rotation(DOWN),
             maxNumIterations=200,
             residualThreshold=1e-6,
         )

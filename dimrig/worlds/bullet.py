@@ -20,46 +20,14 @@ from ..interfaces import (
     checked_gripper,
     checked_sane,
 )
-from ..kinematics import apply_twist
-
-
-def bullet_quaternion(R):
-    """pybullet's (x, y, z, w) unit quaternion of a rotation matrix, by Shepperd's method: the
-    largest of |w|, |x|, |y|, |z| is found from the trace and the diagonal and computed first,
-    so that the other three are never divided by a small number. (scipy's Rotation gives the
-    same, but it cost a rope's command more than its capsules' sub-steps' bookkeeping.)
-
-    >>> np.round(bullet_quaternion(np.diag([1.0, -1.0, -1.0])), 6).tolist()  # half turn about x
-    [1.0, 0.0, 0.0, 0.0]
-    """
-    R = np.asarray(R, dtype=float).tolist()
-    diagonal = [R[0][0], R[1][1], R[2][2]]
-    trace = sum(diagonal)
-    i = max(range(3), key=diagonal.__getitem__)
-    if trace >= diagonal[i]:
-        w = 0.5 * np.sqrt(1.0 + trace)
-        q = [
-            (R[2][1] - R[1][2]) / (4 * w),
-            (R[0][2] - R[2][0]) / (4 * w),
-            (R[1][0] - R[0][1]) / (4 * w),
-            w,
-        ]
-    else:
-        j, k = (i + 1) % 3, (i + 2) % 3
-        largest = 0.5 * np.sqrt(1.0 + diagonal[i] - diagonal[j] - diagonal[k])
-        q = [0.0, 0.0, 0.0, (R[k][j] - R[j][k]) / (4 * largest)]
-        q[i], q[j], q[k] = (
-            largest,
-            (R[j][i] + R[i][j]) / (4 * largest),
-            (R[k][i] + R[i][k]) / (4 * largest),
-        )
-    norm = np.sqrt(sum(c * c for c in q))
-    return [float(c / norm) for c in q]
+from ..kinematics import apply_twist, quaternion_from_rotation, rotation_from_quaternion
+from ..scenes import GRIPPER_RADIUS
 
 
 def pose_matrix(position, quaternion):
+    """The 4x4 pose of a pybullet position and (x, y, z, w) quaternion."""
     pose = np.eye(4)
-    pose[:3, :3] = np.reshape(p.getMatrixFromQuaternion(quaternion), (3, 3))
+    pose[:3, :3] = rotation_from_quaternion(quaternion)
     pose[:3, 3] = position
     return pose
 
@@ -76,7 +44,7 @@ class BulletWorld(World):
         dt=1.0 / 240.0,
         steps_per_command=4,
         settle_steps=6,
-        gripper_radius=0.005,
+        gripper_radius=GRIPPER_RADIUS,
         solver_iterations=50,
         deformable=False,
     ):
@@ -229,7 +197,7 @@ class BulletWorld(World):
                     p.resetBasePositionAndOrientation,
                     body,
                     list(target[:3, 3]),
-                    bullet_quaternion(target[:3, :3]),
+                    quaternion_from_rotation(target[:3, :3]),
                 )
             self._call(p.stepSimulation)
         for _ in range(self.settle_steps):

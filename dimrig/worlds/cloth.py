@@ -8,29 +8,19 @@ import numpy as np
 import pybullet as p
 
 from .. import _checks
+from ..scenes import flat_grid, grid_triangles
 from .bullet import BulletWorld
 from .layout import cloth_layout
 
 
 def _grid_obj(path, n, size):
-    """An n x n grid of vertices, `size` metres square at z = 0, as a triangle mesh file.
-
-    Each square is cut along its diagonal that points to the centre, so that the
-    mesh, and the cloth's springs, are mirror-symmetric about both midlines: a symmetry task
-    (Section V.C) then asks for a shape the cloth can take."""
-    xs = np.linspace(0.0, size, n)
+    """`scenes.flat_grid`'s n x n nodes, `size` metres square at z = 0, and their
+    `scenes.grid_triangles`, as a triangle mesh file."""
     with open(path, "w") as file:
-        for j in range(n):
-            for i in range(n):
-                file.write(f"v {xs[i]:.9f} {xs[j]:.9f} 0\n")
-        for j in range(n - 1):
-            for i in range(n - 1):
-                a = j * n + i + 1  # OBJ counts vertices from 1
-                b, c, d = a + 1, a + n + 1, a + n  # counter-clockwise around the square
-                if (2 * i + 1 < n - 1) == (2 * j + 1 < n - 1):
-                    file.write(f"f {a} {b} {c}\nf {a} {c} {d}\n")
-                else:
-                    file.write(f"f {a} {b} {d}\nf {b} {c} {d}\n")
+        for x, y, _ in flat_grid(n, size):
+            file.write(f"v {x:.9f} {y:.9f} 0\n")
+        for triangle in grid_triangles(n) + 1:  # OBJ counts vertices from 1
+            file.write("f {} {} {}\n".format(*triangle))
 
 
 class BulletCloth(BulletWorld):
@@ -68,7 +58,7 @@ class BulletCloth(BulletWorld):
         sdf_voxel=None,
         **options,
     ):
-        layout = cloth_layout(n, size, grasp, table, seed, height, corner, jitter)
+        self.layout = layout = cloth_layout(n, size, grasp, table, seed, height, corner, jitter)
         self.n, self.size, corner, height = layout.n, layout.size, layout.corner, layout.height
         mass = _checks.positive(mass, "mass")
         stiffness = _checks.positive(stiffness, "stiffness")

@@ -53,7 +53,7 @@ class MujocoCloth(MujocoWorld):
         settle_steps=13,
         **options,
     ):
-        layout = cloth_layout(n, size, grasp, table, seed, height, corner, jitter)
+        self.layout = layout = cloth_layout(n, size, grasp, table, seed, height, corner, jitter)
         self.n, self.size, corner, height = layout.n, layout.size, layout.corner, layout.height
         mass = _checks.positive(mass, "mass")
         friction = _checks.nonnegative(friction, "friction")

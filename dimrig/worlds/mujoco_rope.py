@@ -20,11 +20,10 @@ class MujocoRope(MujocoWorld):
     rate `damping` (per second): ln 2, as Bullet's linear and angular damping of 0.5 halve
     its rope's capsules' velocities every second. The arguments that `BulletRope` shares
     mean what they mean there; its joints are springy constraints, these are exact. The ball
-    joints are damped by `joint_damping` (N m s): with 1e-4 and with 3e-4 every seed of
-    `rope_winding` tried blew up after 427-446 of its 800 iterations, the rope's far end
-    whipping as the held end rose (at 1/240 s and at 1/480 s alike); with 6e-4 and 1e-3 none
-    did (1e-3: 5 seeds of 5). The price, measured by `experiments.engines.rope_probe`: a drag
-    reaches further along this rope than along Bullet's (its fitted k 1.3 against 2.4).
+    joints are damped by `joint_damping` (N m s): less lets the rope's far end whip as the
+    held end rises, until the winding blows up; the price is that a drag reaches further
+    along this rope than along Bullet's (book/notes.md, 'MuJoCo', has the damping tried and
+    what `experiments.engines.rope_probe` measures of it).
     MuJoCo's implicitfast integrator at 1/240 s, 4 steps moving the grippers and 6 settling,
     as in Bullet.
 
@@ -55,7 +54,7 @@ class MujocoRope(MujocoWorld):
         settle_steps=6,
         **options,
     ):
-        layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
+        self.layout = layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
         self.n, self.length, self.radius, self.segment = (
             layout.n,
             layout.length,

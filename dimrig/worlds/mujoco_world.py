@@ -16,7 +16,6 @@ import warnings
 
 import mujoco
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from .. import _checks
 from ..interfaces import (
@@ -28,7 +27,8 @@ from ..interfaces import (
     checked_gripper,
     checked_sane,
 )
-from ..kinematics import apply_twist
+from ..kinematics import apply_twist, quaternion_from_rotation, rotation_from_quaternion
+from ..scenes import GRIPPER_RADIUS
 
 GRIPPER = '<body name="gripper{g}" mocap="true" pos="{x} {y} {z}"><geom name="gripper{g}" \
 type="sphere" size="{radius}" contype="0" conaffinity="0" rgba="0.9 0.2 0.2 1"/></body>'
@@ -62,7 +62,7 @@ class MujocoWorld(World):
         settle_steps,
         damping,
         floor_friction=0.5,
-        gripper_radius=0.005,
+        gripper_radius=GRIPPER_RADIUS,
         hold_slots=16,
     ):
         self.dt = _checks.positive(dt, "dt")
@@ -173,7 +173,7 @@ class MujocoWorld(World):
         """(G, 4, 4) world-from-gripper transforms, from the mocap bodies."""
         _, data = self._live()
         poses = np.tile(np.eye(4), (len(self.grasped), 1, 1))
-        poses[:, :3, :3] = Rotation.from_quat(data.mocap_quat, scalar_first=True).as_matrix()
+        poses[:, :3, :3] = rotation_from_quaternion(data.mocap_quat, scalar_first=True)
         poses[:, :3, 3] = data.mocap_pos
         return poses
 
@@ -241,7 +241,7 @@ class MujocoWorld(World):
             for g, (pose, twist) in enumerate(zip(start, qdot, strict=True)):
                 target = apply_twist(pose, twist * step / self.steps_per_command)
                 data.mocap_pos[g] = target[:3, 3]
-                data.mocap_quat[g] = Rotation.from_matrix(target[:3, :3]).as_quat(scalar_first=True)
+                data.mocap_quat[g] = quaternion_from_rotation(target[:3, :3], scalar_first=True)
             self._step(model, data)
         for _ in range(self.settle_steps):
             self._step(model, data)
@@ -267,15 +267,14 @@ class MujocoWorld(World):
         """The equality's data (MuJoCo's eq_data) that holds `body` where it is now, relative
         to gripper g: a weld's relative pose, or a connect's point on the gripper."""
         model, data = self.model, self.data
-        inverse = np.zeros(4)
-        mujoco.mju_negQuat(inverse, data.mocap_quat[g])
-        offset = np.zeros(3)
-        mujoco.mju_rotVecQuat(offset, data.xpos[body] - data.mocap_pos[g], inverse)
+        gripper = rotation_from_quaternion(data.mocap_quat[g], scalar_first=True)
+        offset = gripper.T @ (data.xpos[body] - data.mocap_pos[g])
         values = np.zeros(model.eq_data.shape[1])
         kind = self.hold_kind
         if kind == "weld":
-            turn = np.zeros(4)
-            mujoco.mju_mulQuat(turn, inverse, data.xquat[body])
+            turn = quaternion_from_rotation(
+                gripper.T @ data.xmat[body].reshape(3, 3), scalar_first=True
+            )
             values[3:6], values[6:10], values[10] = offset, turn, 1.0
         else:  # a connect: the gripper's point at the body's origin, the body's own origin
             values[:3] = offset

@@ -39,6 +39,7 @@ class PlanarRope(World):
     """
 
     dofs = PLANAR_DOFS
+    layout = None  # its nodes lie as it lays them, not as a rope of capsules (RopeLayout)
 
     def __init__(
         self,
@@ -66,7 +67,7 @@ class PlanarRope(World):
         self.mass = _checks.positive(mass, "mass")
         self.gripper_radius = _checks.positive(gripper_radius, "gripper_radius")
         self.dt = _checks.positive(dt, "dt")
-        self.move_steps = max(1, round(_checks.positive(move_time, "move_time") / self.dt))
+        self.steps_per_command = max(1, round(_checks.positive(move_time, "move_time") / self.dt))
         self.settle_steps = round(_checks.nonnegative(settle_time, "settle_time") / self.dt)
         grasp = [int(i) for i in np.atleast_1d(np.asarray(grasp))]
         if not grasp:
@@ -186,11 +187,11 @@ class PlanarRope(World):
         """Apply (G, 6) planar twists (vx, vy, 0, 0, 0, wz), then let the rope settle."""
         self._open()
         qdot = checked_command(qdot, len(self._grippers), self.dofs)
-        duration = self.move_steps * self.dt
+        duration = self.steps_per_command * self.dt
         for gripper, twist in zip(self._grippers, qdot, strict=True):
             gripper["body"].velocity = (twist[0] / duration, twist[1] / duration)
             gripper["body"].angular_velocity = twist[5] / duration
-        for _ in range(self.move_steps):
+        for _ in range(self.steps_per_command):
             self.space.step(self.dt)
         for gripper in self._grippers:
             gripper["body"].velocity = (0.0, 0.0)

@@ -25,6 +25,10 @@ class RigidWorld(World):
     [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
     """
 
+    # a command moves the object at once: one step, no settling, no simulated time
+    dt, steps_per_command, settle_steps = 0.0, 1, 0
+    layout = None  # the object is any set of points
+
     def __init__(self, local_points, pose, obstacles=(), dofs=(0, 1, 2, 3, 4, 5), grasp=(0,)):
         self.closed = False
         self.pose = _checks.poses(np.asarray(pose, float)[None], 1, "pose")[0].copy()

@@ -37,7 +37,7 @@ class BulletRope(BulletWorld):
         joint_force=50.0,
         **options,
     ):
-        layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
+        self.layout = layout = rope_layout(n, length, radius, grasp, cylinder, seed, start, jitter)
         self.n, self.length, self.radius, self.segment = (
             layout.n,
             layout.length,

@@ -10,7 +10,7 @@ from pathlib import Path
 
 # the clone's root, which holds figures/ and .cache/: the chapters read the figures' data there
 # wherever they run (book/, the site's build folder, a teacher's edition)
-PROJECT = Path(__file__).resolve().parents[1]
+PROJECT = Path(__file__).resolve().parents[2]
 
 
 def test_mode():
@@ -75,7 +75,7 @@ def needs(engine, cell, namespace):
     >>> needs("mujoco", "ran = True", space := {}), space["ran"]
     (True, True)
     """
-    from .worlds import ENGINES, installed
+    from ..worlds import ENGINES, installed
 
     if not installed(engine):
         print(

@@ -26,10 +26,11 @@ from functools import cache
 from importlib import metadata
 from pathlib import Path
 
+from ..params import ControllerParams
 from .executors import SerialExecutor, make_executor
 
 PACKAGES = ("numpy", "scipy", "pybullet", "pymunk", "mujoco")
-PACKAGE = Path(__file__).resolve().parent  # dimrig
+PACKAGE = Path(__file__).resolve().parents[1]  # dimrig
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,7 +38,8 @@ class Run:
     """One call, `function(**kwargs)`, with `function` given as "module:name". A run of a
     function that takes `engine` (the experiments that build a 3D world) and is not given one
     runs on the book's engine (`worlds.book_engine`), spelled out in its keywords when the Run
-    is made, so that its key says which engine computed it."""
+    is made, so that its key says which engine computed it. Controller parameters
+    (`params.ControllerParams`) among the keywords are kept as the dict of their fields."""
 
     function: str
     kwargs: dict = field(default_factory=dict)
@@ -45,8 +47,15 @@ class Run:
     def __post_init__(self):
         if ":" not in self.function:
             raise ValueError(f"function must be 'module:name', got {self.function!r}")
+        # the controller's parameters as the plain dict of their fields, which the cache hashes
+        # and the experiment reads back (`params.as_params`)
+        plain = {
+            name: value.options() if isinstance(value, ControllerParams) else value
+            for name, value in self.kwargs.items()
+        }
+        object.__setattr__(self, "kwargs", plain)
         if self.kwargs.get("engine") is None and "engine" in self._parameters():
-            from .worlds import book_engine
+            from ..worlds import book_engine
 
             object.__setattr__(self, "kwargs", {**self.kwargs, "engine": book_engine()})
         try:
