@@ -5,16 +5,14 @@ an engine skip themselves, saying which)."""
 import os
 from importlib.util import find_spec
 
-WORLDS = "dimrig/worlds"
-ENGINE_MODULES = {
-    "pybullet": ["bullet.py", "rope.py", "cloth.py", "arm.py"],
-    "mujoco": ["mujoco_world.py", "mujoco_rope.py", "mujoco_cloth.py"],
-}
-collect_ignore = [
-    f"{WORLDS}/{module}"
-    for package, modules in ENGINE_MODULES.items()
-    if find_spec(package) is None
-    for module in modules
+from dimrig.worlds import ENGINES
+
+# each engine's worlds are the modules of its package, dimrig/worlds/<name>/, beside the
+# __init__ that registers it (and imports no simulator)
+collect_ignore_glob = [
+    f"dimrig/worlds/{engine.name}/[!_]*.py"
+    for engine in ENGINES.values()
+    if find_spec(engine.package) is None
 ]
 
 

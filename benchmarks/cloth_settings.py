@@ -60,7 +60,7 @@ def measure(name, iterations, settle=None):
     from dimrig.figures.figure_runs import JITTER
     from dimrig.params import CLOTH_SPREADING
     from dimrig.worlds import SimulationError
-    from dimrig.worlds.bullet import BulletWorld
+    from dimrig.worlds.bullet.base import BulletWorld
 
     spent = []
     move = BulletWorld.move_grippers

@@ -22,7 +22,7 @@ class ArmController(Controlling):
     `controller` is a `Controller` for the object (its D, grasp and parameters: for an arm
     world, `Controller.for_world(world, params)`); `arm_jacobian()` -> (6, n) the gripper's
     twist per joint velocity, `joints()` -> (n,) the joint angles, `limits` (n, 2) their
-    bounds, which an arm world provides (`worlds.arm.ArmRope`: `experiments.arm_winding`
+    bounds, which an arm world provides (`worlds.bullet.arm.ArmRope`: `experiments.arm_winding`
     passes its `arm_jacobian`, `joints`, `limits` and `max_joint_step`). Each step solves the
     chained Eq. 10 over the joints that can still move: a joint at a limit that the solution
     would push further is held still and the rest solved again. Then Eqs. 11-13 in joint

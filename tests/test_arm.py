@@ -12,7 +12,7 @@ from dimrig.arm import ArmController
 from dimrig.experiments import arm_winding
 from dimrig.params import ControllerParams
 from dimrig.scenes import ARM_BASE, CYLINDER, ROPE_START
-from dimrig.worlds.arm import ArmRope
+from dimrig.worlds.bullet.arm import ArmRope
 from tests.helpers import chain
 
 

@@ -48,7 +48,7 @@ def test_ext4_draws_both_engines_from_their_runs(tmp_path, monkeypatch):
                 results[task, engine, noise, seed] = run(
                     iterations=3, noise=noise, seed=seed, engine=engine, jitter=0.005, **options
                 )
-        results["probe", engine, "rope"] = rope_probe(engine, n=10, length=0.25)
+        results["probe", engine, "rope"] = rope_probe(engine, world_options=dict(n=10, length=0.25))
         results["probe", engine, "cloth"] = cloth_probe(engine, n=4)
     paths, shows, differs = draw_ext4(tmp_path, True, results)
     assert all(path.exists() for path in paths)

@@ -162,6 +162,8 @@ def test_the_follow_rate_of_a_rigid_object_is_zero_and_of_a_rope_is_not():
 def test_the_cloth_probe_sees_softer_edges_stretch_more():
     from dimrig.experiments.engines import cloth_probe
 
-    stiff, soft = (cloth_probe("mujoco", n=6, edge_timeconst=t) for t in (0.006, 0.04))
+    stiff, soft = (
+        cloth_probe("mujoco", n=6, world_options={"edge_timeconst": t}) for t in (0.006, 0.04)
+    )
     assert soft["hang_strain"] > 2 * stiff["hang_strain"] > 0
     assert soft["hang_drop"] > stiff["hang_drop"]

@@ -92,7 +92,7 @@ def test_a_runs_key_follows_the_code_it_runs_and_nothing_else(tmp_path):
     (copy / "tasks.py").write_text(tasks.replace('"""', '"""Reworded. ', 1) + "# a comment\n")
     assert version() == before
     # code that the run imports, directly (the world) or through a package's __init__ (solve)
-    for module in ("worlds/rope.py", "solve.py"):
+    for module in ("worlds/bullet/rope.py", "worlds/mujoco/cloth.py", "solve.py"):
         edited = (copy / module).read_text()
         with open(copy / module, "a") as file:
             file.write("x = 1\n")

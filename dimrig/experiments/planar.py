@@ -6,6 +6,7 @@ from .. import geodesic_distances, run, worlds
 from ..params import PLANAR_WINDING, as_params
 from ..scenes import DISC, winding_targets
 from ..tasks import Coverage
+from ..worlds import open_world
 from .control import experiment_controller
 
 
@@ -40,15 +41,15 @@ def planar_winding(
     return run(world, task, robot, iterations, noise=noise, seed=seed, progress=progress)
 
 
-def rigidity_profile(twist, steps=8, **world_options):
+def rigidity_profile(twist, steps=8, world_options=None):
     """Drag a PlanarRope's held node by `steps` repeats of `twist` and measure, per node, the
     fraction of the gripper's motion it followed (Fig. 1, left; chapter 1).
 
     Returns (distance, fraction, frames, poses): the geodesic distance of each node from the
     held node, |dp_i| / |dp_gripper|, and the (steps + 1, P, 3) points and (steps + 1, G, 4, 4)
-    gripper poses along the way.
+    gripper poses along the way. `world_options` are the PlanarRope's keywords (a dict).
     """
-    world = worlds.PlanarRope(**world_options)
+    world = open_world(worlds.PlanarRope, world_options)
     D = geodesic_distances(world.rest_points, world.edges)
     frames, poses = [world.sense_points()], [world.gripper_poses()]
     for _ in range(steps):

@@ -4,72 +4,33 @@ Each world meets `dimrig.interfaces.World`: rest_points, edges, grasped, dofs,
 sense_points(), gripper_poses(), closest(g), move_grippers(qdot), grasp(g, indices),
 release(g) and close(), in a `with` block too. `RigidWorld` needs no simulator: it is the
 template a new world copies. `PlanarRope` runs on pymunk; the rope and the cloth run on two
-engines, pybullet (`BulletRope`, `BulletCloth`, and the arm's `ArmRope`) and MuJoCo
-(`MujocoRope`, `MujocoCloth`), each an optional extra. A world is imported when it is first
-asked for, so that nothing imports a simulator it does not use, and a world whose engine is
-missing says which extra to install (`EngineMissing`).
+engines, each a package here that registers itself (`engine.register`) and an optional extra:
+pybullet (`bullet`: `BulletRope`, `BulletCloth`, and the arm's `ArmRope`) and MuJoCo
+(`mujoco`: `MujocoRope`, `MujocoCloth`). A world is imported when it is first asked for, so
+that nothing imports a simulator it does not use, and a world whose engine is missing says
+which extra to install (`EngineMissing`).
 
 The book's engine is chosen in one place, `book_engine()`: the environment variable
 DIMRIG_ENGINE ("bullet" or "mujoco") when set (`use_engine` sets it from Python), else pybullet
 where it is installed, else MuJoCo. `engine_world(kind)` is that engine's world of a kind.
 """
 
-import ctypes
 import os
-import sys
-from dataclasses import dataclass
 from importlib.util import find_spec
 
 from ..interfaces import SimulationError
+from . import bullet, mujoco  # noqa: F401  each engine's package registers it
+from .engine import REGISTERED as ENGINES
 
 ENVIRONMENT = "DIMRIG_ENGINE"  # the book's engine, for every chapter and experiment
-
-
-@dataclass(frozen=True)
-class Engine:
-    """A physics engine the 3D worlds run on: its name in `engine=` and DIMRIG_ENGINE, what
-    it is called, the module it needs, the extra that installs it, and its worlds by kind."""
-
-    name: str
-    title: str
-    package: str
-    extra: str
-    worlds: dict  # kind ("rope", "cloth", "arm") -> the world's class name
-
-
-ENGINES = {
-    "bullet": Engine(
-        "bullet",
-        "pybullet",
-        "pybullet",
-        "bullet",
-        {"rope": "BulletRope", "cloth": "BulletCloth", "arm": "ArmRope"},
-    ),
-    "mujoco": Engine(
-        "mujoco", "MuJoCo", "mujoco", "mujoco", {"rope": "MujocoRope", "cloth": "MujocoCloth"}
-    ),
-}
-# What each engine's wheels cover, for the message of a missing one (asked of the registry
-# for pybullet 3.2.7 and MuJoCo 4.2; README.md has the whole matrix)
-WHEELS = {
-    "bullet": "wheels for Python 3.10 and 3.11 on Linux x86-64 only; elsewhere pip compiles "
-    "it, which needs a C++ compiler",
-    "mujoco": "wheels for Linux, macOS and Windows",
-}
 KINDS = ("rope", "cloth", "arm")
 # the world classes that need no engine of ENGINES: class name -> the package it needs
 OTHER_WORLDS = {"PlanarRope": ("pymunk", "planar"), "RigidWorld": (None, None)}
+ENGINE_WORLDS = [cls for e in ENGINES.values() for cls in e.worlds.values()]
 
 __all__ = [
     "ENGINES",
-    "ArmRope",
-    "BulletCloth",
-    "BulletRope",
     "EngineMissing",
-    "MujocoCloth",
-    "MujocoRope",
-    "PlanarRope",
-    "RigidWorld",
     "SimulationError",
     "book_engine",
     "engine_line",
@@ -77,6 +38,8 @@ __all__ = [
     "installed",
     "open_world",
     "use_engine",
+    *ENGINE_WORLDS,
+    *OTHER_WORLDS,
 ]
 
 
@@ -135,7 +98,7 @@ def engine_line(engine=None):
         for e in others
     )
     source = "chosen by " + ENVIRONMENT if os.environ.get(ENVIRONMENT) else "the default"
-    state = "" if installed(engine.name) else f", not installed here: {WHEELS[engine.name]}"
+    state = "" if installed(engine.name) else f", not installed here: {engine.wheels}"
     return f"This chapter's 3D worlds run on {engine.title} ({source}{state}; {how})."
 
 
@@ -199,8 +162,12 @@ def _missing(name, package, extra):
                 f"engine={other.name!r}, or {ENVIRONMENT}={other.name} for the whole book"
             )
     if not others:
-        offer = f". MuJoCo has {WHEELS['mujoco']}: pip install 'dimrig[mujoco]'"
-    return EngineMissing(f"{what} ({package} has {WHEELS[engine.name]}){offer}")
+        offer = "".join(
+            f". {e.title} has {e.wheels}: pip install 'dimrig[{e.extra}]'"
+            for e in ENGINES.values()
+            if e is not engine
+        )
+    return EngineMissing(f"{what} ({package} has {engine.wheels}){offer}")
 
 
 def _requires(name):
@@ -213,50 +180,21 @@ def _requires(name):
 
 def _world_class(name):
     """Import and return world class `name`, or raise EngineMissing. Each import is written
-    out, so that a run's cache key (`dimrig.infra.runs` follows import statements) covers the code
-    of every world an experiment may build."""
+    out (here, and in each engine's `load`), so that a run's cache key (`dimrig.infra.runs`
+    follows import statements) covers the code of every world an experiment may build."""
     package, extra = _requires(name)
     if package is not None and find_spec(package) is None:
         raise _missing(name, package, extra)
-    if package == "pybullet":
-        _import_pybullet_quietly()
-    if name == "BulletRope":
-        from .rope import BulletRope as world
-    elif name == "BulletCloth":
-        from .cloth import BulletCloth as world
-    elif name == "ArmRope":
-        from .arm import ArmRope as world
-    elif name == "MujocoRope":
-        from .mujoco_rope import MujocoRope as world
-    elif name == "MujocoCloth":
-        from .mujoco_cloth import MujocoCloth as world
-    elif name == "PlanarRope":
+    if name == "PlanarRope":
         from .planar import PlanarRope as world
-    else:
+    elif name == "RigidWorld":
         from .rigid import RigidWorld as world
+    else:
+        world = next(e for e in ENGINES.values() if name in e.worlds.values()).load(name)
     return world
 
 
-def _import_pybullet_quietly():
-    """pybullet prints its build time to standard error from C when imported: keep that
-    line out of the chapters' outputs (C's buffers are flushed while it still goes nowhere)."""
-    if "pybullet" in sys.modules:
-        return
-    sys.stderr.flush()
-    saved, nowhere = os.dup(2), os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(nowhere, 2)
-        import pybullet  # noqa: F401
-
-        ctypes.CDLL(None).fflush(None)
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(nowhere)
-
-
 def __getattr__(name):
-    worlds = {cls for e in ENGINES.values() for cls in e.worlds.values()} | set(OTHER_WORLDS)
-    if name not in worlds:
+    if name not in ENGINE_WORLDS and name not in OTHER_WORLDS:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     return _world_class(name)

@@ -4,7 +4,7 @@ The object is rigid and held by one gripper: every point moves with it, as if th
 Jacobian had k = 0 and the exact lever arm (`lever="point"`), so a test knows what the
 object must do. Obstacles are spheres, and the gripper's own point nearest one is its
 origin. Each method is one member of `dimrig.interfaces.World`; a world over a simulator
-does the same things by asking the simulator (`worlds.bullet.BulletWorld`).
+does the same things by asking the simulator (`worlds.bullet.base.BulletWorld`).
 """
 
 import numpy as np

@@ -17,8 +17,8 @@ import warnings
 import mujoco
 import numpy as np
 
-from .. import _checks
-from ..interfaces import (
+from ... import _checks
+from ...interfaces import (
     ALL_DOFS,
     SimulationError,
     World,
@@ -27,8 +27,8 @@ from ..interfaces import (
     checked_gripper,
     checked_sane,
 )
-from ..kinematics import apply_twist, quaternion_from_rotation, rotation_from_quaternion
-from ..scenes import GRIPPER_RADIUS
+from ...kinematics import apply_twist, quaternion_from_rotation, rotation_from_quaternion
+from ...scenes import GRIPPER_RADIUS
 
 GRIPPER = '<body name="gripper{g}" mocap="true" pos="{x} {y} {z}"><geom name="gripper{g}" \
 type="sphere" size="{radius}" contype="0" conaffinity="0" rgba="0.9 0.2 0.2 1"/></body>'

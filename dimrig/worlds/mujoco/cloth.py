@@ -3,9 +3,9 @@
 
 import numpy as np
 
-from .. import _checks
-from .layout import cloth_layout
-from .mujoco_world import MujocoWorld
+from ... import _checks
+from ..layout import cloth_layout
+from .base import MujocoWorld
 
 
 class MujocoCloth(MujocoWorld):

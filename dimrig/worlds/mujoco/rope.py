@@ -3,9 +3,9 @@ rope; `BulletRope` is the first's)."""
 
 import numpy as np
 
-from .. import _checks
-from .layout import rope_layout
-from .mujoco_world import MujocoWorld
+from ... import _checks
+from ..layout import rope_layout
+from .base import MujocoWorld
 
 # Bullet damps its rope's capsules by 0.5: v <- v (1 - 0.5)^dt, a decay at the rate ln 2 a second
 BULLET_ROPE_DAMPING = float(np.log(2.0))

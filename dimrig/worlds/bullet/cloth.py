@@ -7,10 +7,10 @@ import tempfile
 import numpy as np
 import pybullet as p
 
-from .. import _checks
-from ..scenes import flat_grid, grid_triangles
-from .bullet import BulletWorld
-from .layout import cloth_layout
+from ... import _checks
+from ...scenes import flat_grid, grid_triangles
+from ..layout import cloth_layout
+from .base import BulletWorld
 
 
 def _grid_obj(path, n, size):

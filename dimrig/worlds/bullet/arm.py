@@ -11,10 +11,10 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from .. import _checks
-from ..interfaces import JOINTS
-from ..kinematics import quaternion_from_rotation
-from .bullet import pose_matrix
+from ... import _checks
+from ...interfaces import JOINTS
+from ...kinematics import quaternion_from_rotation
+from .base import pose_matrix
 from .rope import BulletRope
 
 DOWN = np.diag([1.0, -1.0, -1.0])  # the gripper pointing down at the table

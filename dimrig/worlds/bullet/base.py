@@ -11,8 +11,8 @@ Bullet's own collision detector (getClosestPoints), as in the paper.
 import numpy as np
 import pybullet as p
 
-from .. import _checks
-from ..interfaces import (
+from ... import _checks
+from ...interfaces import (
     ALL_DOFS,
     World,
     checked_command,
@@ -20,8 +20,8 @@ from ..interfaces import (
     checked_gripper,
     checked_sane,
 )
-from ..kinematics import apply_twist, quaternion_from_rotation, rotation_from_quaternion
-from ..scenes import GRIPPER_RADIUS
+from ...kinematics import apply_twist, quaternion_from_rotation, rotation_from_quaternion
+from ...scenes import GRIPPER_RADIUS
 
 
 def pose_matrix(position, quaternion):

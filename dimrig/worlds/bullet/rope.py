@@ -3,9 +3,9 @@
 import numpy as np
 import pybullet as p
 
-from .. import _checks
-from .bullet import BulletWorld
-from .layout import rope_layout
+from ... import _checks
+from ..layout import rope_layout
+from .base import BulletWorld
 
 
 class BulletRope(BulletWorld):
