@@ -7,6 +7,7 @@ from helpers import chain
 import dimrig
 from dimrig.params import ControllerParams
 from dimrig.tasks import Coverage
+from dimrig.worlds import PlanarRope, open_world
 
 POINTS = chain(4)
 D = dimrig.geodesic_distances(POINTS)
@@ -203,6 +204,19 @@ CASES = {
     "noise negative": (
         lambda: dimrig.run(None, None, controller(), 3, noise=-1.0),
         "noise must be >= 0",
+    ),
+    # a world's options, as every experiment takes them (world_options=)
+    "world option unknown": (
+        lambda: open_world(PlanarRope, {"stifness": 1.0}),
+        r"world_options: stifness not among PlanarRope's keywords \(n, length, .*bending_stiffness",
+    ),
+    "world option the experiment sets": (
+        lambda: open_world(PlanarRope, {"n": 5}, n=10),
+        "world_options: n set by the experiment itself",
+    ),
+    "world options not a dict": (
+        lambda: open_world(PlanarRope, [("n", 5)]),
+        "world_options must be a dict",
     ),
 }
 

@@ -205,3 +205,37 @@ def test_history_torn_lists_the_iterations_past_twice_the_natural_distance():
     assert len(history.torn) == 0
     history.stretch[[1, 3]] = [1.5, 1.0]  # 1.0 is twice the distance exactly: not yet torn
     np.testing.assert_array_equal(history.torn, [1])
+
+
+class _Counting(Coverage):
+    """A Coverage that counts what the loop asks of it."""
+
+    asked = 0
+
+    def evaluate(self, points):
+        self.asked += 1
+        return super().evaluate(points)
+
+
+@pytest.mark.parametrize("noise, per_iteration", [(0.0, 1), (0.01, 2)])
+def test_the_loop_asks_the_task_once_per_set_of_points(noise, per_iteration):
+    # without noise the sensed points are the true ones: one question an iteration; with it,
+    # one for the sensed points (the controller's) and one for the true ones (the History's)
+    world, _, controller = _rigid_setup()
+    task = _Counting(world.rest_points + [0.1, 0.0, 0.0], covered=0.01)
+    history = dimrig.run(world, task, controller, 5, noise=noise, seed=0)
+    assert len(history) == 5 and task.asked == 5 * per_iteration
+
+
+def test_coverage_evaluates_as_its_four_answers_and_keeps_nothing():
+    rng = np.random.default_rng(2)
+    points, targets = rng.normal(size=(30, 3)), rng.normal(size=(50, 3))
+    task = Coverage(targets, covered=0.3)
+    state = dict(vars(task))
+    answer = task.evaluate(points)
+    assert vars(task).keys() == state.keys()
+    assert all(vars(task)[key] is state[key] for key in state)  # nothing kept from the points
+    np.testing.assert_array_equal(answer.targets, task.targets(points))
+    np.testing.assert_allclose(answer.desired, task.desired(points, targets))
+    assert answer.error == pytest.approx(task.error(points, targets))
+    assert answer.coverage == pytest.approx(task.coverage(points, targets))

@@ -15,6 +15,7 @@ DIMRIG_ENGINE ("bullet" or "mujoco") when set (`use_engine` sets it from Python)
 where it is installed, else MuJoCo. `engine_world(kind)` is that engine's world of a kind.
 """
 
+import inspect
 import os
 from importlib.util import find_spec
 
@@ -37,6 +38,7 @@ __all__ = [
     "engine_world",
     "installed",
     "open_world",
+    "world_keywords",
     "use_engine",
     *ENGINE_WORLDS,
     *OTHER_WORLDS,
@@ -143,7 +145,33 @@ def open_world(world_class, world_options, **settings):
         raise ValueError(
             f"world_options: {', '.join(clash)} set by the experiment itself (its own arguments)"
         )
+    taken = world_keywords(world_class)
+    unknown = sorted(set(world_options) - set(taken))
+    if unknown:
+        raise ValueError(
+            f"world_options: {', '.join(unknown)} not among {world_class.__name__}'s keywords "
+            f"({', '.join(name for name in taken if name not in settings)})"
+        )
     return world_class(**settings, **world_options)
+
+
+def world_keywords(world_class):
+    """The keywords `world_class` takes: its constructor's, and its bases' that it passes on
+    through **options (a pybullet world's dt, gravity, ...), in that order.
+
+    >>> from dimrig.worlds import RigidWorld
+    >>> world_keywords(RigidWorld)
+    ['local_points', 'pose', 'obstacles', 'dofs', 'grasp']
+    """
+    names = []
+    for cls in world_class.__mro__:
+        if "__init__" not in vars(cls):
+            continue
+        parameters = list(inspect.signature(cls.__init__).parameters.values())[1:]
+        names += [p.name for p in parameters if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)]
+        if not any(p.kind is p.VAR_KEYWORD for p in parameters):
+            break
+    return list(dict.fromkeys(names))
 
 
 def _missing(name, package, extra):
