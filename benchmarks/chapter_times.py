@@ -7,7 +7,14 @@ on each engine, one chapter at a time.
 
 `--cold` empties this clone's run cache (.cache/runs) before each chapter, so that each starts
 as on a fresh clone, before `make figures`: run it in a clone or worktree of its own. Without
-it the chapters read what the cache holds. Prints a markdown table, seconds a chapter.
+it the chapters read what the cache holds (after `make figures`: "warm"). Prints a markdown
+table, seconds a chapter. `--write` also keeps the seconds in book/running-times.json (as
+"cold" or "warm") and writes each chapter's running-time sentence from that file
+(`dimrig.course.running_times`); run it cold in a fresh clone and warm after `make figures`,
+then commit the file and the chapters.
+
+    python benchmarks/chapter_times.py --cold --write      # in a fresh clone
+    python benchmarks/chapter_times.py --write             # after make figures
 """
 
 import argparse
@@ -48,6 +55,9 @@ def main(argv=None):
     parser.add_argument("--engines", nargs="*", default=["bullet", "mujoco"])
     parser.add_argument("--cold", action="store_true", help="empty .cache/runs before each")
     parser.add_argument("--timeout", type=int, default=1800, help="seconds a cell")
+    parser.add_argument(
+        "--write", action="store_true", help="keep the times in book/running-times.json"
+    )
     args = parser.parse_args(argv)
     from dimrig.worlds import ENGINES, installed
 
@@ -63,16 +73,44 @@ def main(argv=None):
     )
     print("| chapter | " + " | ".join(f"{ENGINES[e].title} (s)" for e in engines) + " |")
     print("| --- | " + " | ".join("---" for _ in engines) + " |")
+    measured = {}
     for path in paths:
         cells = []
         for engine in engines:
             if args.cold:
                 shutil.rmtree(ROOT / ".cache" / "runs", ignore_errors=True)
             try:
-                cells.append(f"{chapter_seconds(path, engine, args.timeout):.0f}")
+                seconds = chapter_seconds(path, engine, args.timeout)
             except Exception as error:  # a chapter that fails is reported, not timed
                 cells.append(f"failed: {type(error).__name__}")
+                continue
+            measured.setdefault(path.name, {})[engine] = seconds
+            cells.append(f"{seconds:.0f}")
         print(f"| {path.stem} | " + " | ".join(cells) + " |", flush=True)
+    if args.write:
+        write(measured, "cold" if args.cold else "warm")
+
+
+def write(measured, kind):
+    """Keep `measured` ({chapter file: {engine: seconds}}) in book/running-times.json as
+    `kind` ("cold" or "warm"), then write every recorded chapter's running-time sentence."""
+    import datetime
+    import json
+
+    from dimrig.course import running_times
+
+    record = running_times.recorded()
+    chapters = record["chapters"]
+    for name, engines in measured.items():
+        for engine, seconds in engines.items():
+            chapters.setdefault(name, {}).setdefault(engine, {})[kind] = round(seconds, 1)
+    record["machine"] = f"a {os.cpu_count()}-core {platform.system()} machine"
+    record["measured"] = datetime.date.today().isoformat()
+    running_times.TIMES.write_text(json.dumps(record, indent=1, sort_keys=True) + "\n")
+    for name, entry in sorted(chapters.items()):
+        line = running_times.sentence(entry, record["machine"], record["measured"])
+        running_times.stamp(BOOK / name, line)
+    print(f"wrote {running_times.TIMES.relative_to(ROOT)} and {len(chapters)} chapters' lines")
 
 
 if __name__ == "__main__":

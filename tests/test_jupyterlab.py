@@ -26,15 +26,17 @@ RHO = re.compile(r"rho \d+\.\d\d m")
 
 
 @contextmanager
-def jupyterlab(folder):
+def jupyterlab(folder, windowing=None):
     """JupyterLab serving `folder` on 127.0.0.1, its settings and state kept in `folder`'s
-    parent; yields (url with the token, token); stopped on the way out."""
+    parent, with its notebook windowing mode `windowing` ("none": every cell in the page;
+    None: JupyterLab's default, as a student has it); yields (url with the token, token);
+    stopped on the way out."""
     state = folder.parent
     settings = state / "settings" / "@jupyterlab"
-    for name, value in {
-        "apputils-extension/notification": {"fetchNews": "false", "checkForUpdates": False},
-        "notebook-extension/tracker": {"windowingMode": "none"},  # every cell in the page
-    }.items():
+    chosen = {"apputils-extension/notification": {"fetchNews": "false", "checkForUpdates": False}}
+    if windowing is not None:
+        chosen["notebook-extension/tracker"] = {"windowingMode": windowing}
+    for name, value in chosen.items():
         (settings / name).parent.mkdir(parents=True, exist_ok=True)
         (settings / f"{name}.jupyterlab-settings").write_text(json.dumps(value))
     token = secrets.token_hex(16)
@@ -108,32 +110,61 @@ def click_and_wait(page, button, status):
     return status.inner_text()
 
 
-@needs_chromium
-def test_chapter_8_in_jupyterlab_runs_its_panel_closes_and_leaves_no_server(tmp_path):
+@contextmanager
+def chapter_run_in_jupyterlab(tmp_path, chapter, windowing=None):
+    """A browser page on `chapter` (a copy in tmp_path) in JupyterLab (`windowing` as for
+    `jupyterlab`), after Run All Cells has run every cell with no traceback or error on
+    stderr; yields (page, url, token)."""
     folder = tmp_path / "book"
     folder.mkdir()
-    shutil.copy(BOOK / CHAPTER, folder)  # JupyterLab saves outputs into its copy, not book/
-    servers_before = meshcat_servers()
-    with jupyterlab(folder) as (url, token), sync_playwright() as playwright:
+    shutil.copy(BOOK / chapter, folder)  # JupyterLab saves outputs into its copy, not book/
+    with jupyterlab(folder, windowing) as (url, token), sync_playwright() as playwright:
         browser = playwright.chromium.launch(
             executable_path=CHROMIUM or "chromium",
             args=["--no-sandbox", "--disable-gpu", "--use-gl=swiftshader"],
         )
         page = browser.new_page(viewport={"width": 1280, "height": 900})
-        page.goto(f"{url}lab/tree/{CHAPTER}?token={token}")
+        page.goto(f"{url}lab/tree/{chapter}?token={token}")
         page.get_by_text("Python 3 (ipykernel) | Idle").wait_for(timeout=120_000)
         page.get_by_role("menuitem", name="Run", exact=True).click()
         page.get_by_text("Run All Cells", exact=True).click()
         deadline = time.monotonic() + 300
         while not all_cells_ran(page):
-            assert time.monotonic() < deadline, "the chapter did not run in 5 minutes"
+            assert time.monotonic() < deadline, f"{chapter} did not run in 5 minutes"
             time.sleep(1)
-
         errors = page.locator(
             ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']"
         ).all_inner_texts()
         assert not [text for text in errors if "Traceback" in text or "Error" in text], errors
+        yield page, url, token
+        browser.close()
 
+
+@needs_chromium
+def test_chapter_1s_animation_shows_its_first_frame_and_plays_on_the_first_click(tmp_path):
+    with chapter_run_in_jupyterlab(tmp_path, "01-diminishing-rigidity.ipynb") as (page, *_):
+        animation = page.locator(".animation").first
+        animation.scroll_into_view_if_needed()
+        frame = animation.locator("img")
+        page.wait_for_timeout(500)  # what a student sees before touching anything
+        shown = frame.bounding_box()
+        assert shown["width"] > 300 and shown["height"] > 200, f"the first frame is {shown}"
+        first = frame.get_attribute("src")
+        play = animation.get_by_role("button", name="Play", exact=True)
+        below = play.bounding_box()["y"] - frame.bounding_box()["y"]  # the page may scroll
+        play.click()
+        page.wait_for_function(
+            "([img, first]) => img.src !== first", arg=[frame.element_handle(), first]
+        )
+        assert play.bounding_box()["y"] - frame.bounding_box()["y"] == below, "the buttons moved"
+        size = frame.bounding_box()
+        assert (size["width"], size["height"]) == (shown["width"], shown["height"])
+
+
+@needs_chromium
+def test_chapter_8_in_jupyterlab_runs_its_panel_closes_and_leaves_no_server(tmp_path):
+    servers_before = meshcat_servers()
+    with chapter_run_in_jupyterlab(tmp_path, CHAPTER, windowing="none") as (page, url, token):
         panel = page.locator(".jp-Cell").filter(has=page.locator(".widget-button"))
         assert panel.count() == 1
         panel.scroll_into_view_if_needed()
@@ -167,5 +198,4 @@ def test_chapter_8_in_jupyterlab_runs_its_panel_closes_and_leaves_no_server(tmp_
         while meshcat_servers() - servers_before and time.monotonic() < deadline:
             time.sleep(0.2)
         assert not meshcat_servers() - servers_before, "a view's server outlived its kernel"
-        browser.close()
     assert not processes(str(tmp_path)), "a kernel or JupyterLab outlived the test"

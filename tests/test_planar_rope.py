@@ -1,9 +1,13 @@
+import base64
+import re
+
 import numpy as np
 import pytest
 
 import dimrig
 from dimrig.params import ControllerParams
 from dimrig.tasks import Matching
+from dimrig.viz import animate
 from dimrig.worlds import PlanarRope, SimulationError
 
 
@@ -140,3 +144,21 @@ def test_the_controller_drives_the_planar_rope_toward_targets():
     history = dimrig.run(world, Matching(targets), controller, 40)
     assert history.errors[-1] < 0.5 * history.errors[0]
     assert not history.commands[:, :, [2, 3, 4]].any()
+
+
+def test_the_animation_holds_its_first_frame_at_its_size_and_needs_no_network():
+    world = PlanarRope(n=10)
+    points = [world.sense_points()]
+    for _ in range(2):
+        world.move_grippers([[0.0, 0.01, 0.0, 0.0, 0.0, 0.0]])
+        points.append(world.sense_points())
+    page = animate(np.array(points), np.tile(world.gripper_poses(), (3, 1, 1, 1)))
+    (image,) = re.findall(r"<img [^>]*>", page)
+    src = re.search(r'src="([^"]+)"', image).group(1)
+    frames = [f.replace("\\\n", "") for f in re.findall(r'frames\[\d+\] = "([^"]+)"', page)]
+    assert len(frames) == 3 and src == frames[0] != frames[1]
+    png = base64.b64decode(src.split(",", 1)[1])
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+    assert f'width="{width}" height="{height}"' in image and width > 300 and height > 200
+    assert "https://" not in page and 'class="fa' not in page

@@ -2,6 +2,9 @@
 its solution; a function is forbidden only to the answers of the exercise that asks for it."""
 
 import inspect
+import json
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,9 +14,31 @@ from dimrig import exercises
 from dimrig.course.submission import REGISTRY
 from dimrig.exercises import feedback, registry, solutions
 
+ROOT = Path(__file__).resolve().parents[1]
+CHAPTERS = sorted((ROOT / "book").glob("[0-9][0-9]-*.ipynb"))
+
+
+def checked_in_prose(chapter):
+    """The ids ("01.5") of the exercises that a chapter's markdown marks "(checked)"."""
+    cells = json.loads(chapter.read_text())["cells"]
+    text = "".join("".join(c["source"]) for c in cells if c["cell_type"] == "markdown")
+    return [f"{chapter.name[:2]}.{n}" for n in re.findall(r"\*\*(\d+) \(checked\)", text)]
+
+
+def test_the_registry_holds_the_exercises_the_chapters_mark_checked_and_the_readme_counts():
+    assert [int(c.name[:2]) for c in CHAPTERS] == sorted(REGISTRY)
+    for chapter in CHAPTERS:
+        ids = [row[0] for row in REGISTRY[int(chapter.name[:2])]]
+        assert checked_in_prose(chapter) == ids, chapter.name
+    readme = (ROOT / "README.md").read_text()
+    stated = re.search(r"the\s+(\d+)\s+chapters\s+have\s+(\d+)\s+checked\s+exercises", readme)
+    assert stated, "the README's teachers' paragraph no longer counts the exercises"
+    assert (int(stated[1]), int(stated[2])) == (len(CHAPTERS), len(registry.EXERCISES))
+    table = re.findall(r"^\| (\d+) \|", readme.split("## Chapters", 1)[1], re.M)
+    assert [int(n) for n in table] == sorted(REGISTRY)  # the README lists every chapter
+
 
 def test_every_exercise_is_declared_once_with_a_solution_worth_its_points():
-    assert len(registry.EXERCISES) == 27 and len(REGISTRY) == 14  # 14 chapters
     for exercise in registry.EXERCISES.values():
         assert getattr(exercises, exercise.checker.__name__) is exercise.checker
         copy = {"np": np}  # the solution's own code, as the teacher's edition holds it

@@ -56,8 +56,8 @@ def built(tmp_path_factory):
     dead = "http://127.0.0.1:9"
     os.environ.update(http_proxy=dead, https_proxy=dead, HTTP_PROXY=dead, HTTPS_PROXY=dead)
     try:
-        times, _ = site.build(root / "site", work=root / "work", notebooks=[chapter], log=None)
-        again, _ = site.build(root / "site", work=root / "work", notebooks=[chapter], log=None)
+        times = site.build(root / "site", work=root / "work", notebooks=[chapter], log=None)
+        again = site.build(root / "site", work=root / "work", notebooks=[chapter], log=None)
         assert again == {}  # the second build executes nothing: its outputs come from the cache
     finally:
         for name in ("http_proxy", "https_proxy", "HTTP_PROXY", "HTTPS_PROXY"):
@@ -67,8 +67,11 @@ def built(tmp_path_factory):
 
 def test_the_site_has_its_pages_and_loads_nothing_from_the_network(built):
     out, times = built
-    for page in ("index.html", "00-a-test.html", "figures/index.html", "notes.html"):
+    pages = [f"{page}.html" for page in site.PAGES]
+    for page in ("index.html", "00-a-test.html", "figures/index.html", *pages):
         assert (out / page).exists(), page
+    first = (out / "intro.html").read_text()  # index.html sends the reader there
+    assert all(f'href="{page}"' in first for page in ("students.html", "teachers.html")), first
     assert (out / "searchindex.js").exists() and (out / "_static/mathjax/tex-chtml.js").exists()
     assert set(times) == {"00-a-test.ipynb"} and times["00-a-test.ipynb"] > 0
     assert site.external_loads(out) == []
@@ -105,29 +108,21 @@ def test_a_browser_offline_finds_math_a_plot_and_a_replay(built, tmp_path):
     assert re.search(r"<iframe[^>]+srcdoc=\"[^\"]*meshcat", dom, re.S)  # the replay, inline
 
 
-def test_the_reading_time_goes_into_the_page_and_the_chapter_is_left_alone(tmp_path):
+def test_the_sources_are_the_chapters_as_they_are_and_the_book_s_pages(tmp_path):
     book = tmp_path / "book"
     book.mkdir()
     chapter = book / "00-a-test.ipynb"
     chapter.write_text(json.dumps(CHAPTER))
-    (book / "notes.md").write_text("# Notes")
-    (book / "bibliography.md").write_text("# Bibliography")
+    for page in site.PAGES:
+        (book / f"{page}.md").write_text(f"# {page}")
     (book / "README.md").write_text("# The book")
-    source = chapter.read_bytes()
-    work = tmp_path / "work"
-    kept = site.record_times(work, {"00-a-test.ipynb": 312.0}, True, today="2026-12-14")
-    assert site.record_times(work, {"00-a-test.ipynb": 45.2}, False) == kept  # warm: not kept
-    src = site.stage(work / "src", [chapter], book=book, times=site.recorded_times(work))
-    first = "".join(json.loads((src / chapter.name).read_text())["cells"][0]["source"])
-    assert first.count("*Reading mode:") == 1
-    assert "about 5 min to run from a cold cache" in first and "2026-12-14" in first
-    assert first.startswith("# Chapter 0 · A test\n\n$$w = e^{-k d}$$")
-    assert chapter.read_bytes() == source  # the chapter itself is as it was
-    again = site.with_reading_time((src / chapter.name).read_text(), "*Reading mode: later.*")
-    assert "".join(json.loads(again)["cells"][0]["source"]).count("*Reading mode:") == 1
-
-
-def test_the_chapters_carry_no_machine_s_reading_time():
-    for chapter in site.chapters():
-        first = "".join(json.loads(chapter.read_text())["cells"][0]["source"])
-        assert site.READING_TIME not in first, chapter.name
+    src = site.stage(tmp_path / "src", [chapter], book=book)
+    assert (src / chapter.name).read_bytes() == chapter.read_bytes()
+    assert all((src / f"{page}.md").read_text() == f"# {page}" for page in site.PAGES)
+    toc = (src / "_toc.yml").read_text()
+    assert [line.split()[-1] for line in toc.splitlines() if "file:" in line] == [
+        "00-a-test",
+        "figures/index",
+        *site.PAGES,
+    ]
+    assert (src / "intro.md").read_text().startswith("# dimrig, the book")

@@ -1,14 +1,14 @@
 """`python -m dimrig site [OUT]` (`make site`): the book rendered to HTML, to read offline.
 
-The chapters are copied, with the notes, the bibliography and the figures page, into a
+The chapters are copied, with the book's pages (`PAGES`: the students', the teachers', how to
+run it, the notes, the bibliography) and the figures page, into a
 source folder under `.cache/site/` with a table of contents and a configuration, and built
 there with Jupyter Book 1 (Sphinx and MyST-NB). Every chapter is executed in reading mode;
 MyST-NB's cache (`.cache/site/jupyter_cache`) keeps each chapter's outputs until its code
-changes, so a second build only renders. How long each chapter took to execute from a cold run
-cache is kept in `.cache/site/reading-times.json` and written into its page (not into the
-chapter: building the site leaves `book/` as it was). The page loads nothing from the
-network: MathJax comes from `sphinx-mathjax-offline`, the theme's fonts and scripts from the
-theme itself.
+changes, so a second build only renders; building the site leaves `book/` as it was. Each
+chapter states its own running time, as measured (`dimrig.course.running_times`). The page
+loads nothing from the network: MathJax comes from `sphinx-mathjax-offline`, the theme's fonts
+and scripts from the theme itself.
 """
 
 import argparse
@@ -24,6 +24,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 BOOK = ROOT / "book"
 FIGURES = ROOT / "figures"
+# the book's pages beside the chapters, in the order of the site's table of contents
+PAGES = ("students", "teachers", "how-to-run", "notes", "bibliography")
 HOW_TO_RUN = (
     "Every page here was executed in reading mode when the site was built. To run a chapter "
     "yourself: <code>make book</code> in a clone of dimrig opens the chapters in JupyterLab."
@@ -89,52 +91,37 @@ def _figures_page(into):
     (folder / "index.md").write_text(text + "\n" + "\n".join(gallery))
 
 
-def _write_if_changed(text, target):
-    if not target.exists() or target.read_text() != text:
-        target.write_text(text)
-
-
-def stage(src, notebooks=None, book=BOOK, cache=None, times=None):
+def stage(src, notebooks=None, book=BOOK, cache=None):
     """Fill the folder `src` with the sources: the `notebooks` (the chapters by default), the
-    book's introduction, notes and bibliography, the figures page, a table of contents and
-    the configuration. Files are copied only when they changed, so the cache stays warm.
-    `times` ({notebook name: the line `reading_time` wrote}) go into the copies' first cells,
-    never into the chapters themselves (MyST-NB's cache reads the code cells only)."""
+    book's introduction and pages, the figures page, a table of contents and the
+    configuration. Files are copied only when they changed, so the cache stays warm."""
     src = Path(src)
     src.mkdir(parents=True, exist_ok=True)
     notebooks = chapters(book) if notebooks is None else [Path(p) for p in notebooks]
     for path in notebooks:
-        line = (times or {}).get(path.name)
-        if line is None:
-            _copy_if_changed(path, src / path.name)
-        else:
-            _write_if_changed(with_reading_time(path.read_text(), line), src / path.name)
-    for path in [book / "notes.md", book / "bibliography.md"]:
+        _copy_if_changed(path, src / path.name)
+    for path in [book / f"{page}.md" for page in PAGES]:
         _copy_if_changed(path, src / path.name)
     intro = (book / "README.md").read_text().replace("# The book", "# dimrig, the book", 1)
-    intro = intro.replace("open them with `make book`", "here they are shown executed")
     listing = "\n".join(f"- [{_title(path)}]({path.name})" for path in notebooks)
     (src / "intro.md").write_text(intro + "\n## Chapters\n\n" + listing + "\n")
     _figures_page(src)
     toc = ["format: jb-book", "root: intro", "parts:", "  - caption: Chapters", "    chapters:"]
     toc += [f"      - file: {path.stem}" for path in notebooks]
     toc += ["  - caption: Beside the chapters", "    chapters:"]
-    toc += ["      - file: figures/index", "      - file: notes", "      - file: bibliography"]
+    toc += ["      - file: figures/index", *(f"      - file: {page}" for page in PAGES)]
     (src / "_toc.yml").write_text("\n".join(toc) + "\n")
     cache = Path(cache or src.parent / "jupyter_cache").resolve()
     (src / "_config.yml").write_text(CONFIG.format(cache=cache, how_to_run=HOW_TO_RUN))
     return src
 
 
-def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print, times=None):
-    """Stage the sources in `work`/src (with the reading-time lines `times`), build them with
-    Jupyter Book, copy the HTML to `out`. Returns ({notebook name: seconds its execution
-    took} for the notebooks this build executed (the others came from MyST-NB's cache), and
-    whether the run cache was cold when the build began)."""
+def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print):
+    """Stage the sources in `work`/src, build them with Jupyter Book, copy the HTML to `out`.
+    Returns {notebook name: seconds its execution took} for the notebooks this build executed
+    (the others came from MyST-NB's cache)."""
     work = Path(work)
-    runs = ROOT / ".cache" / "runs"
-    cold = not runs.exists() or not any(runs.iterdir())
-    src = stage(work / "src", notebooks, times=times)
+    src = stage(work / "src", notebooks)
     before = execution_times(work / "jupyter_cache")
     start = time.perf_counter()
     env = {**os.environ, "MPLBACKEND": "module://matplotlib_inline.backend_inline"}
@@ -164,7 +151,7 @@ def build(out="site", work=ROOT / ".cache" / "site", notebooks=None, log=print, 
     executed = {
         name: seconds for name, (pk, seconds) in after.items() if before.get(name) != (pk, seconds)
     }
-    return executed, cold
+    return executed
 
 
 EXTERNAL = re.compile(r'<(?:script|link|img|iframe)\b[^>]*(?:src|href)="(https?:[^"]*)"')
@@ -178,55 +165,6 @@ def external_loads(site):
         for page in sorted(Path(site).rglob("*.html"))
         for url in EXTERNAL.findall(page.read_text(errors="replace"))
     ]
-
-
-READING_TIME = "*Reading mode:"
-TIMES = "reading-times.json"  # in the build's work folder: {notebook name: its line}
-
-
-def reading_time(seconds, cold, today=None):
-    """The line a chapter's page gets: how long the chapter took to execute in reading mode,
-    and whether the run cache (`.cache/runs`) was empty when the build began."""
-    import datetime
-
-    today = today or datetime.date.today().isoformat()
-    cache = "from a cold cache" if cold else "with the runs of `make figures` cached"
-    minutes = f"{seconds / 60:.0f} min" if seconds >= 90 else f"{seconds:.0f} s"
-    return (
-        f"{READING_TIME} about {minutes} to run {cache} on {os.cpu_count()} cores "
-        f"(measured by `make site`, {today}).*"
-    )
-
-
-def with_reading_time(text, line):
-    """The notebook `text` (JSON) with `line` at the end of its first cell, replacing any
-    reading-time line there."""
-    notebook = json.loads(text)
-    cell = notebook["cells"][0]
-    lines = [x for x in "".join(cell["source"]).split("\n") if not x.startswith(READING_TIME)]
-    while lines and not lines[-1].strip():
-        lines.pop()
-    lines += ["", line]
-    cell["source"] = [x + "\n" for x in lines[:-1]] + lines[-1:]
-    return json.dumps(notebook, indent=1, ensure_ascii=False) + "\n"
-
-
-def recorded_times(work):
-    """The reading-time lines kept from earlier builds in `work`."""
-    path = Path(work) / TIMES
-    return json.loads(path.read_text()) if path.exists() else {}
-
-
-def record_times(work, times, cold, today=None):
-    """Keep the lines of the chapters this build executed from a cold cache (a warm build's
-    times say little about a reader's first run, so they replace nothing); returns all the
-    lines kept."""
-    kept = recorded_times(work)
-    if cold:
-        kept.update({name: reading_time(s, cold, today) for name, s in times.items()})
-        Path(work).mkdir(parents=True, exist_ok=True)
-        (Path(work) / TIMES).write_text(json.dumps(kept, indent=1, sort_keys=True) + "\n")
-    return kept
 
 
 def execution_times(cache):
@@ -244,16 +182,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m dimrig site", description=__doc__)
     parser.add_argument("out", nargs="?", default="site", help="where the HTML goes (site)")
     args = parser.parse_args(argv)
-    work = ROOT / ".cache" / "site"
-    before = recorded_times(work)
-    times, cold = build(args.out, work, times=before)
-    for name, seconds in times.items():
+    for name, seconds in build(args.out, ROOT / ".cache" / "site").items():
         print(f"{name}: executed in {seconds:.0f} s")
-    if not cold and times:
-        print("the run cache was not empty: the chapters' reading times are left as they were")
-    kept = record_times(work, times, cold)
-    if kept != before:  # the pages say the times just measured: render again (from the cache)
-        build(args.out, work, times=kept)
     return 0
 
 

@@ -1,5 +1,6 @@
 """Top-down pictures and animations of a planar rope, with matplotlib."""
 
+import base64
 import re
 
 import matplotlib.pyplot as plt
@@ -65,11 +66,13 @@ def animate(
     IPython.display.HTML and it plays in any browser.
     """
     points, gripper_poses = np.asarray(points), np.asarray(gripper_poses)
-    fig, ax = plt.subplots(figsize=(5, 4))
     everything = points.reshape(-1, 3)
     margin = 0.1
-    ax.set_xlim(everything[:, 0].min() - margin, everything[:, 0].max() + margin)
-    ax.set_ylim(everything[:, 1].min() - margin, everything[:, 1].max() + margin)
+    low, high = everything[:, :2].min(axis=0) - margin, everything[:, :2].max(axis=0) + margin
+    wide, tall = high - low
+    fig, ax = plt.subplots(figsize=(5, float(np.clip(1.2 + 4 * tall / wide, 2.2, 5))))
+    ax.set_xlim(low[0], high[0])
+    ax.set_ylim(low[1], high[1])
     line, grippers = draw_rope(ax, points[0], gripper_poses[0], obstacles, targets)
     caption = ax.set_title(title or "")
 
@@ -87,21 +90,39 @@ def animate(
     return offline_player(page)
 
 
-# matplotlib's player draws its buttons with Font Awesome from a CDN; offline they are blank
+# matplotlib's player draws its buttons with Font Awesome from a CDN; offline they are blank.
+# These glyphs are in the fonts every system has (DejaVu, Segoe UI, Helvetica).
 ICONS = {
     "fa-minus": "&minus;",
-    "fa-fast-backward": "&#x23EE;",
+    "fa-fast-backward": "|&#x25C2;",
     "fa-step-backward": "&#x25C2;",
     "fa-play fa-flip-horizontal": "&#x25C0;",
-    "fa-pause": "&#x23F8;",
+    "fa-pause": "||",
     "fa-play": "&#x25B6;",
     "fa-step-forward": "&#x25B8;",
-    "fa-fast-forward": "&#x23ED;",
+    "fa-fast-forward": "&#x25B8;|",
     "fa-plus": "+",
 }
+FIRST_FRAME = re.compile(r'frames\[0\] = "(data:image/png;base64,[^"]+)"')
 
 
 def offline_player(page):
-    """matplotlib's JavaScript player with its buttons as text and no link to a CDN."""
+    """matplotlib's JavaScript player with its buttons as text, no link to a CDN, and its
+    first frame in the page: the picture has its size before any script runs (JupyterLab
+    lays out a cell when its output arrives; a frame set later by the script would leave it
+    no room until something forced a re-layout) and shows where scripts do not run."""
     page = re.sub(r'<link rel="stylesheet"\s+href="https://[^"]*font-awesome[^"]*">', "", page)
-    return re.sub(r'<i class="fa (fa-[\w -]+?)"></i>', lambda m: ICONS.get(m.group(1), "?"), page)
+    page = re.sub(r'<i class="fa (fa-[\w -]+?)"></i>', lambda m: ICONS.get(m.group(1), "?"), page)
+    first = FIRST_FRAME.search(page).group(1).replace("\\\n", "")  # JavaScript's line breaks
+    width, height = png_size(first)
+    return re.sub(
+        r'<img id="(_anim_img\w+)">',
+        lambda m: f'<img id="{m.group(1)}" src="{first}" width="{width}" height="{height}">',
+        page,
+    )
+
+
+def png_size(data_url):
+    """(width, height) in pixels of a PNG given as a base64 data URL, from its IHDR chunk."""
+    header = base64.b64decode(data_url.split(",", 1)[1][:32])
+    return int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
