@@ -3,6 +3,7 @@ answer under every open one, and the whole edition runs."""
 
 import ast
 import json
+import re
 import subprocess
 import sys
 
@@ -109,3 +110,27 @@ def test_the_teachers_edition_runs_with_its_answers(executed, path):
             number = cell["id"].split("-")[2]
             shown[number] = shown.get(number, False) or bool(cell["outputs"])
     assert all(shown.values()), (path.name, shown)
+
+
+RUBRIC = re.compile(
+    r"\A\s*\*\*Points: (\d+)\.\*\* Rubric:\n\n((?:- \d+ points?: .+\n(?:  .+\n)*)+)"
+)
+
+
+def test_every_open_exercise_has_points_and_a_rubric_that_adds_up():
+    """The teacher's edition grades each open exercise by its rubric: at the top of its
+    model answer, the total, then one line a criterion with its points, summing to it."""
+    for path in sorted(edition.BOOK.glob("[0-9][0-9]-*.ipynb")):
+        chapter = int(path.name[:2])
+        asked = [n for _, n in edition.open_exercises(json.loads(path.read_text()))]
+        text = (edition.ANSWERS / f"{chapter:02d}.md").read_text()
+        sections = dict(
+            (int(head), body)
+            for head, body in re.findall(r"^## (\d+)\n(.*?)(?=^## |\Z)", text, re.S | re.M)
+        )
+        assert sorted(sections) == sorted(asked), path.name
+        for number, body in sections.items():
+            rubric = RUBRIC.match(body)
+            assert rubric, f"{path.name}, open exercise {number}: no points and rubric on top"
+            items = re.findall(r"^- (\d+) points?: ", rubric[2], re.M)
+            assert items and sum(map(int, items)) == int(rubric[1]), (path.name, number)

@@ -7,40 +7,28 @@ from test_exercises import S
 
 from dimrig import exercises
 
-# -- cylinder ----------------------------------------------------------------------------------
+# -- a gripper's approach to an obstacle ----------------------------------------------------
 
 
-def cylinder(center, radius, height, offset=0.005, levels=None, angle=np.cos):
-    """A cylinder's targets, with one knob per mistake."""
-    angles = np.arange(0.0, 2 * np.pi, 0.3)
-    z = (np.arange(30) + 0.5) * height / 30 if levels is None else levels(height)
-    a, h = np.meshgrid(angles, z)
-    r = radius + offset
-    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
+def approach_with(velocity, clamp=True):
+    """The gaps, with the step's velocity `velocity(gap, speed, beta)` and the clamp or not."""
+
+    def answer(d0, speed, alpha, beta, steps):
+        gaps = [d0]
+        for _ in range(steps):
+            v = velocity(gaps[-1], speed, beta)
+            gaps.append(gaps[-1] + (np.clip(v, -alpha, alpha) if clamp else v))
+        return np.array(gaps)
+
+    return answer
 
 
-def in_degrees(center, radius, height):
-    """np.cos given the angles in degrees (0, 17.2, 34.4, ...)."""
-    angles = np.degrees(np.arange(0.0, 2 * np.pi, 0.3))
-    a, h = np.meshgrid(angles, (np.arange(30) + 0.5) * height / 30)
-    r = radius + 0.005
-    return np.c_[center[0] + r * np.cos(a.ravel()), center[1] + r * np.sin(a.ravel()), h.ravel()]
-
-
-CYLINDER_WRONG = [
-    (lambda c, r, h: cylinder(c, r, h, offset=0.0), "surface itself"),
-    (lambda c, r, h: cylinder(c, r, h)[:300], "expected 630"),
-    (lambda c, r, h: cylinder(c, r, h, levels=lambda H: np.linspace(0, H, 30)), "caps"),
-    (in_degrees, "radians"),
-    (  # a fixed 1 cm between levels: right on the old 0.3 m cylinder only
-        lambda c, r, h: cylinder(c, r, h, levels=lambda H: np.arange(0.005, H, 0.01)),
-        "expected 630",
-    ),
-    (  # 30 levels 1 cm apart: right on the old 0.3 m cylinder only
-        lambda c, r, h: cylinder(c, r, h, levels=lambda H: (np.arange(30) + 0.5) * 0.01),
-        "heights are off",
-    ),
-    (lambda c, r, h: cylinder((0.1, 0.2), r, h), "off the circle"),  # the old centre, always
+APPROACH_WRONG = [
+    (approach_with(lambda d, s, b: -s * (1 - 2 * np.exp(-b * d)), clamp=False), "clamp every"),
+    (approach_with(lambda d, s, b: -s * (1 - np.exp(-b * d)) + np.exp(-b * d)), "not 1 m"),
+    (approach_with(lambda d, s, b: -s + np.exp(-b * d) * s), "not the whole task"),
+    (approach_with(lambda d, s, b: -s * (1 - 2 * np.exp(b * d))), "falls with the distance"),
+    (approach_with(lambda d, s, b: -s * (1 - np.exp(-b * d)) - np.exp(-b * d) * s), "not the gaps"),
 ]
 
 
@@ -381,15 +369,28 @@ CHOICE_WRONG = [
     ),
 ]
 
-PREDICTION_WRONG = [
-    (lambda J, dq, dP: np.linalg.norm(J @ dq - dP), "divide by |dP|"),
-    (lambda J, dq, dP: np.linalg.norm(J @ dq - dP) / np.linalg.norm(J @ dq), "not the predicted"),
-    (
-        lambda J, dq, dP: np.linalg.norm(J @ dq - dP) ** 2 / np.linalg.norm(dP) ** 2,
-        "not their squares",
-    ),
-    (lambda J, dq, dP: np.abs(J @ dq - dP).sum() / np.abs(dP).sum(), "Euclidean norms"),
-    (lambda J, dq, dP: np.linalg.norm(J @ dq + dP) / np.linalg.norm(dP), "that is not"),
+
+def window_fit(chosen=lambda moves, window: moves[-window:], prior=True, wait=True):
+    """The windowed least-squares Jacobian, with one knob per mistake."""
+
+    def answer(J0, moves, window):
+        if wait and len(moves) < window:
+            return J0
+        picked = chosen(moves, window)
+        dQ = np.stack([dq for dq, _ in picked], axis=1)
+        dP = np.stack([dp for _, dp in picked], axis=1)
+        fit = (dP - J0 @ dQ) @ np.linalg.pinv(dQ)
+        return J0 + fit if prior else dP @ np.linalg.pinv(dQ)
+
+    return answer
+
+
+WINDOW_WRONG = [
+    (window_fit(prior=False), "keep J0"),
+    (window_fit(chosen=lambda moves, window: moves), "not every move"),
+    (window_fit(chosen=lambda moves, window: moves[:window]), "not the first"),
+    (window_fit(wait=False), "J is J0"),
+    (lambda J0, moves, window: 2 * J0, "that is not"),
 ]
 
 
@@ -454,7 +455,7 @@ STRAIN_MATRIX_WRONG = [
 
 
 BANK = [
-    (exercises.check_cylinder_targets, S.cylinder_targets, CYLINDER_WRONG),
+    (exercises.check_approach, S.approach, APPROACH_WRONG),
     (exercises.check_table_targets, table, TABLE_WRONG),
     (exercises.check_reflection, S.reflection, REFLECTION_WRONG),
     (exercises.check_strain, S.strain, STRAIN_WRONG),
@@ -471,7 +472,7 @@ BANK = [
     (exercises.check_winding_rho, S.winding_rho, RHO_WRONG),
     (exercises.check_weighted_clamp, S.weighted_clamp, WEIGHTED_WRONG),
     (exercises.check_ucb1_choice, S.ucb1_choice, CHOICE_WRONG),
-    (exercises.check_prediction_error, S.prediction_error, PREDICTION_WRONG),
+    (exercises.check_windowed_least_squares, S.windowed_least_squares, WINDOW_WRONG),
     (exercises.check_escape_direction, S.escape_direction, ESCAPE_WRONG),
     (exercises.check_mirror_twist, S.mirror_twist, MIRROR_TWIST_WRONG),
     (exercises.check_strain_matrix, S.strain_matrix, STRAIN_MATRIX_WRONG),
@@ -498,7 +499,6 @@ PASSED_THE_OLD_CASE = [
     (exercises.check_table_targets, lambda h, t, s: table(h, t, s, stop=s)),
     (exercises.check_table_targets, table_by_linspace),
     (exercises.check_reflection, REFLECTION_WRONG[-1][0]),
-    (exercises.check_cylinder_targets, CYLINDER_WRONG[-2][0]),
     (exercises.check_finite_difference_column, COLUMN_WRONG[-1][0]),
 ]
 

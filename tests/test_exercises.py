@@ -44,9 +44,13 @@ def crossing_rows(R, r):
     return np.column_stack([np.cross(R[n], r) for n in range(3)])
 
 
-def rows_mixed_up(function):
-    """Right columns, wrong rows: each x, y and z sorted on its own."""
-    return lambda *args: np.sort(np.asarray(function(*args)), axis=0)
+def unclamped_approach(d0, speed, alpha, beta, steps):
+    """Eq. 13 right, the clamp forgotten."""
+    gaps = [d0]
+    for _ in range(steps):
+        gamma = np.exp(-beta * gaps[-1])
+        gaps.append(gaps[-1] - speed * (1 - 2 * gamma))
+    return np.array(gaps)
 
 
 def broken(*args):
@@ -115,6 +119,20 @@ S = types.SimpleNamespace(
 )
 
 
+def trace_only_quaternion(R):
+    """w from the trace, and the rest divided by it: nothing at a half turn, where w = 0."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = np.sqrt(1 + np.trace(R)) / 2
+        return np.array(
+            [
+                w,
+                (R[2, 1] - R[1, 2]) / (4 * w),
+                (R[0, 2] - R[2, 0]) / (4 * w),
+                (R[1, 0] - R[0, 1]) / (4 * w),
+            ]
+        )
+
+
 CHECKS = [
     (
         exercises.check_rigidity,
@@ -164,12 +182,12 @@ CHECKS = [
         ],
     ),
     (
-        exercises.check_cylinder_targets,
-        S.cylinder_targets,
+        exercises.check_approach,
+        S.approach,
         [
-            (lambda c, r, h: S.cylinder_targets(c, r - 0.005, h), "surface itself"),
-            (lambda c, r, h: S.cylinder_targets(c, r, h)[:300], "expected 630"),
-            (rows_mixed_up(S.cylinder_targets), "off the circle"),
+            (unclamped_approach, "clamp every step"),
+            (lambda d0, s, a, b, n: S.approach(d0, s, a, -b, n), "falls with the distance"),
+            (lambda d0, s, a, b, n: np.full(n + 1, d0), "not the gaps"),
         ],
     ),
     (
@@ -245,6 +263,18 @@ CHECKS = [
             (lambda T, o: T[:3, :3] @ o, "add the gripper's position"),
             (lambda T, o: T[:3, :3] @ o - T[:3, 3], "added, not subtracted"),
             (lambda T, o: np.zeros(3), "not the held point in the world"),
+        ],
+    ),
+    (
+        exercises.check_mocap_quaternion,
+        S.mocap_quaternion,
+        [
+            (lambda R: np.roll(S.mocap_quaternion(R), -1), "scalar first"),
+            (lambda R: S.mocap_quaternion(R) * [1, -1, -1, -1], "opposite turn"),
+            (lambda R: 2 * S.mocap_quaternion(R), "length 1"),
+            (lambda R: S.mocap_quaternion(R) * [1, 1, -1, 1], "some signs are not"),
+            (trace_only_quaternion, "NaN or inf"),
+            (lambda R: np.array([1.0, 0, 0, 0]), "not the quaternion"),
         ],
     ),
 ]

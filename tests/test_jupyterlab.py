@@ -165,6 +165,12 @@ def test_chapter_1s_animation_shows_its_first_frame_and_plays_on_the_first_click
 def test_chapter_8_in_jupyterlab_runs_its_panel_closes_and_leaves_no_server(tmp_path):
     servers_before = meshcat_servers()
     with chapter_run_in_jupyterlab(tmp_path, CHAPTER, windowing="none") as (page, url, token):
+        replays = page.locator(".jp-OutputArea-output iframe")
+        assert replays.count() >= 1  # the scripted fold's replay, and the run's
+        for replay in replays.all():
+            replay.scroll_into_view_if_needed()
+            box = replay.bounding_box()
+            assert box["height"] >= 400 and box["width"] >= 400, box  # its size from the start
         panel = page.locator(".jp-Cell").filter(has=page.locator(".widget-button"))
         assert panel.count() == 1
         panel.scroll_into_view_if_needed()

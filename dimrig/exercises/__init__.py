@@ -35,10 +35,10 @@ from .beyond import (
 )
 from .clamp import check_clamp_step, check_weighted_clamp
 from .cloth import check_mirror_twist, check_reflection, check_table_targets
-from .engines import check_held_point
+from .engines import check_held_point, check_mocap_quaternion
 from .feedback import Feedback
 from .jacobian_blocks import check_point_velocity, check_rotation_block
-from .models import check_broyden_update, check_prediction_error
+from .models import check_broyden_update, check_windowed_least_squares
 from .obstacles import (
     check_coverage_desired,
     check_escape_direction,
@@ -46,27 +46,27 @@ from .obstacles import (
 )
 from .registry import EXERCISES
 from .rigidity import check_geodesic_distances, check_rigidity
-from .rope import check_cylinder_targets, check_winding_rho
+from .rope import check_approach, check_winding_rho
 from .strain import check_strain, check_strain_matrix
 from .stretching import check_stretched_pairs, check_stretching_correction
 
 __all__ = [
     "Feedback",
+    "check_approach",
     "check_broyden_update",
     "check_central_difference_column",
     "check_chained_jacobian",
     "check_clamp_step",
     "check_coverage_desired",
-    "check_cylinder_targets",
     "check_damped_least_squares",
     "check_escape_direction",
     "check_finite_difference_column",
     "check_geodesic_distances",
     "check_held_point",
     "check_mirror_twist",
+    "check_mocap_quaternion",
     "check_null_space_projector",
     "check_point_velocity",
-    "check_prediction_error",
     "check_reflection",
     "check_rigidity",
     "check_rotation_block",
@@ -79,6 +79,7 @@ __all__ = [
     "check_ucb1_normal_index",
     "check_weighted_clamp",
     "check_winding_rho",
+    "check_windowed_least_squares",
 ]
 
 

@@ -5,7 +5,7 @@ what a MuJoCo equality holds it to once a grasp has stored its offset in the gri
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .feedback import Feedback, combine, diagnose, grade
+from .feedback import Feedback, call, combine, diagnose, grade
 from .registry import checked
 
 HOLD_POINTS = 1.0
@@ -67,4 +67,96 @@ def check_held_point(function):
         HOLD_POINTS,
         # without a turn, or at the centre, wrong turns come out right: no points for them
         unscored=["a gripper that is not turned", "a point at the gripper's centre"],
+    )
+
+
+QUATERNION_POINTS = 2.0
+
+
+def _half_turn(axis):
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    return 2 * np.outer(axis, axis) - np.eye(3)  # a turn of pi about `axis`
+
+
+def _rotations():
+    """(description, rotation matrix): the last two are half turns, where w = 0."""
+    rng = np.random.default_rng(1405)
+    return [
+        ("a quarter turn about z", Rotation.from_euler("z", 90, degrees=True).as_matrix()),
+        ("a turn every way", Rotation.random(random_state=rng).as_matrix()),
+        ("a small turn about x and y", Rotation.from_rotvec([0.02, -0.01, 0.0]).as_matrix()),
+        ("no turn at all", np.eye(3)),
+        ("a half turn about x, where w = 0", _half_turn([1.0, 0.0, 0.0])),
+        ("a half turn about the diagonal of x and y, where w = 0", _half_turn([1.0, 1.0, 0.0])),
+    ]
+
+
+def _one_quaternion(exercise, function, R):
+    from ..kinematics import quaternion_from_rotation
+
+    expected = np.array(quaternion_from_rotation(R, scalar_first=True))
+    result, failure = call(exercise, function, (R,), expected, "four numbers, (w, x, y, z)")
+    if failure is not None:
+        return failure
+    if np.allclose(result, expected, atol=1e-9) or np.allclose(result, -expected, atol=1e-9):
+        return Feedback(exercise, True, ["right"])
+    w, x, y, z = expected
+    for sign in (1, -1):
+        if np.allclose(result, sign * np.array([x, y, z, w]), atol=1e-9):
+            return Feedback(
+                exercise,
+                False,
+                ["MuJoCo writes the scalar first, (w, x, y, z); pybullet and scipy write it last"],
+            )
+        if np.allclose(result, sign * np.array([w, -x, -y, -z]), atol=1e-9):
+            return Feedback(
+                exercise,
+                False,
+                [
+                    "that is the opposite turn's quaternion (the vector part's signs flipped): "
+                    "x = (R[2, 1] - R[1, 2]) / 4w, not (R[1, 2] - R[2, 1]) / 4w"
+                ],
+            )
+    length = np.linalg.norm(result)
+    if (
+        length > 0
+        and not np.isclose(length, 1.0)
+        and (
+            np.allclose(result / length, expected, atol=1e-9)
+            or np.allclose(result / length, -expected, atol=1e-9)
+        )
+    ):
+        return Feedback(
+            exercise, False, [f"a rotation's quaternion has length 1, yours {length:.3g}"]
+        )
+    if np.allclose(np.abs(result), np.abs(expected), atol=1e-9):
+        return Feedback(
+            exercise,
+            False,
+            [
+                "the sizes are right and some signs are not: a square root gives |x|, and "
+                "the sign comes from an off-diagonal difference or sum of R"
+            ],
+        )
+    return Feedback(exercise, False, ["that is not the quaternion of this rotation"])
+
+
+@checked(
+    "14.5",
+    "mocap_quaternion",
+    QUATERNION_POINTS,
+    forbids=("dimrig.kinematics:quaternion_from_rotation",),
+)
+def check_mocap_quaternion(function):
+    """Chapter 14: `function(R)` -> (4,), the unit quaternion (w, x, y, z) of the 3 x 3
+    rotation R, as a MuJoCo mocap body takes it; q and -q are the same turn, either is right."""
+    exercise = "a rotation as MuJoCo's quaternion (chapter 14)"
+    verdicts = [(case, _one_quaternion(exercise, function, R)) for case, R in _rotations()]
+    return combine(
+        exercise,
+        verdicts,
+        "the quaternion of every rotation, the half turns included",
+        QUATERNION_POINTS,
+        # no turn: the opposite turn's quaternion and most mistakes get (1, 0, 0, 0) right
+        unscored=["no turn at all"],
     )

@@ -92,57 +92,84 @@ def _one_update(exercise, function, J, dq, dP, rate):
     )
 
 
-ERROR_POINTS = 1  # how the models are compared: one relative norm
+WINDOW_POINTS = 2
 
 
-def _prediction_cases():
-    """(J, dq, dP, what the case is)."""
-    rng = np.random.default_rng(31)
+def _window_cases():
+    """(description, J0, moves [(dq, dP)], window): the moves are J's own plus noise."""
+    rng = np.random.default_rng(1305)
     cases = []
-    for points, scale, what in (
-        (3, 0.01, "3 points, one gripper"),
-        (10, 0.002, "10 points"),
-        (5, 0.05, "5 points, a long move"),
+    for what, points, grippers, count, window in (
+        ("a window of 8 moves among 12, one gripper", 2, 1, 12, 8),
+        ("a window of 3 moves, fewer than the 6 twist directions", 2, 1, 7, 3),
+        ("two grippers, a window of 5", 3, 2, 9, 5),
+        ("fewer moves than the window", 2, 1, 4, 6),
     ):
-        J = rng.normal(size=(3 * points, 6))
-        dq = rng.normal(0, scale, 6)
-        dP = J @ dq + rng.normal(0, scale / 3, 3 * points)
-        cases.append((J, dq, dP, what))
+        J0 = rng.normal(size=(3 * points, 6 * grippers))
+        J = J0 + rng.normal(scale=0.5, size=J0.shape)  # what the object really does
+        moves = []
+        for _ in range(count):
+            dq = rng.normal(0, 0.01, 6 * grippers)
+            moves.append((dq, J @ dq + rng.normal(0, 1e-4, 3 * points)))
+        cases.append((what, J0, moves, window))
     return cases
 
 
-@checked("13.5", "prediction_error", ERROR_POINTS)
-def check_prediction_error(function):
-    """Chapter 13: `function(J, dq, dP)` -> the relative error of J's prediction of a move,
-    |J dq - dP| / |dP|, as the chapter compares the models."""
-    exercise = "a model's relative prediction error (chapter 13)"
+def _library_fit(J0, moves, window):
+    """What `models.LeastSquaresJacobian` learns from `moves`, told them one by one."""
+    from ..models import LeastSquaresJacobian
+
+    points, grippers = J0.shape[0] // 3, J0.shape[1] // 6
+    model = LeastSquaresJacobian(J0, window=window)
+    here, poses = np.zeros((points, 3)), np.tile(np.eye(4), (grippers, 1, 1))
+    for dq, dP in moves:
+        model.observe(here, poses, dq.reshape(grippers, 6), here + dP.reshape(points, 3))
+    return model.jacobian(here, poses)
+
+
+@checked("13.5", "windowed_least_squares", WINDOW_POINTS)
+def check_windowed_least_squares(function):
+    """Chapter 13: `function(J0, moves, window)` -> the least-squares Jacobian of the last
+    `window` moves (each (dq, dP)), J0 + (dP - J0 dQ) dQ^+, or J0 until `window` moves have
+    been seen: what `models.LeastSquaresJacobian` learns."""
+    exercise = "the least-squares Jacobian of the last moves (chapter 13)"
     verdicts = [
-        (case, _one_prediction(exercise, function, J, dq, dP))
-        for J, dq, dP, case in _prediction_cases()
+        (case, _one_window(exercise, function, J0, moves, window))
+        for case, J0, moves, window in _window_cases()
     ]
     return combine(
-        exercise, verdicts, "|J dq - dP| / |dP|: the share of the move missed", ERROR_POINTS
+        exercise,
+        verdicts,
+        "J0 corrected by the last moves, and kept where they say nothing",
+        WINDOW_POINTS,
+        unscored=["fewer moves than the window"],  # J0 itself: what doing nothing returns
     )
 
 
-def _one_prediction(exercise, function, J, dq, dP):
-    miss = np.linalg.norm(J @ dq - dP)
-    expected = np.array(miss / np.linalg.norm(dP))
-    done, result = grade(exercise, function, (J, dq, dP), expected, "right")
+def _one_window(exercise, function, J0, moves, window):
+    expected = _library_fit(J0, moves, window)
+    done, result = grade(
+        exercise, function, (J0, moves, window), expected, "right", "(3P, 6G), as J0"
+    )
     if done is not None:
         return done
+
+    def fit(chosen, prior=True):
+        dQ = np.stack([dq for dq, _ in chosen], axis=1)
+        dP = np.stack([dp for _, dp in chosen], axis=1)
+        return (J0 + (dP - J0 @ dQ) @ np.linalg.pinv(dQ)) if prior else dP @ np.linalg.pinv(dQ)
+
     diagnoses = [
-        (np.array(miss), "divide by |dP|: the error is relative to the move"),
         (
-            np.array(miss / np.linalg.norm(J @ dq)),
-            "divide by the move that happened, |dP|, not the predicted one",
+            fit(moves[-window:], prior=False),
+            "dP dQ^+ alone sets J to zero in every direction the moves do not span: keep J0 "
+            "there, J0 + (dP - J0 dQ) dQ^+",
         ),
-        (np.array(miss**2 / np.linalg.norm(dP) ** 2), "the norms, not their squares"),
-        (
-            np.array(np.abs(J @ dq - dP).sum() / np.abs(dP).sum()),
-            "use Euclidean norms, not sums of absolute values",
-        ),
+        (fit(moves), "fit the last `window` moves only, not every move so far"),
+        (fit(moves[:window]), "the last `window` moves, not the first"),
     ]
+    if len(moves) < window:
+        diagnoses = [(fit(moves), "until `window` moves have been seen, J is J0")]
     if (named := diagnose(exercise, result, diagnoses)) is not None:
         return named
-    return Feedback(exercise, False, ["that is not |J dq - dP| / |dP|"])
+    return Feedback(exercise, False, ["that is not J0 + (dP - J0 dQ) dQ^+ over the last moves"])

@@ -1,97 +1,103 @@
-"""Chapter 6: the cylinder's targets of Section V.A and the coverage task's rho."""
+"""Chapter 6: a gripper's approach to an obstacle (Eq. 13 and the clamp, the rule alpha beta < 1)
+and the coverage task's rho."""
 
 import numpy as np
 
 from ..scenes import cylinder_targets
-from .feedback import Feedback, combine, diagnose, grade, same_points
+from .feedback import Feedback, combine, diagnose, grade
 from .registry import checked
 
-POINTS = 2  # the exercise's weight: angles, heights and the offset, on any cylinder
+APPROACH_POINTS = 2  # Eq. 13 and the clamp, step after step
 
-# (center, radius, height, what the case is): heights that are not a multiple of 1 cm too
-CASES = [
-    ((0.1, 0.2), 0.15, 0.3, "the cylinder of the chapter's exercise"),
-    ((-0.3, 0.05), 0.08, 0.47, "a thin cylinder 0.47 m high, off the origin"),
-    ((0.0, 0.0), 0.3, 0.2, "a wide, low cylinder at the origin"),
-    ((0.45, -0.25), 0.05, 0.835, "a tall, narrow cylinder"),
+
+# (d0, speed, alpha, beta, steps, what the case is): alpha * beta below 1, between 1 and 2,
+# and a task slower than the clamp
+APPROACH_CASES = [
+    (0.03, 0.01, 0.003, 200.0, 30, "alpha beta = 0.6, the chapter's"),
+    (0.03, 0.01, 0.008, 200.0, 30, "alpha beta = 1.6"),
+    (0.02, 0.002, 0.003, 400.0, 40, "a task slower than the clamp"),
 ]
+
+
+def library_approach(d0, speed, alpha, beta, steps):
+    """The gaps of a gripper driven straight at an obstacle, by the library's Eq. 13 (the push
+    as fast as the task) and Algorithm 3's clamp: what `approach` should return."""
+    from ..avoidance import avoid_obstacle
+    from ..solve import clamp_step
+
+    gaps = [d0]
+    for _ in range(steps):
+        gap = gaps[-1]
+        toward = np.array([-speed, 0.0, 0.0, 0.0, 0.0, 0.0])  # the obstacle's point at x = 0
+        pose = np.eye(4)
+        pose[0, 3] = gap
+        command = avoid_obstacle(toward, pose, [gap, 0, 0], [0, 0, 0], beta, dofs=(0, 1, 2))
+        gaps.append(gap + clamp_step(command, alpha)[0])
+    return np.array(gaps)
 
 
 @checked(
     "06.1",
-    "cylinder_targets_by_hand",
-    POINTS,
-    forbids=("dimrig.scenes:cylinder_targets",),
+    "approach",
+    APPROACH_POINTS,
+    forbids=("dimrig.avoidance:avoid_obstacle", "dimrig.solve:clamp_step"),
 )
-def check_cylinder_targets(function):
-    """Chapter 6: `function(center, radius, height)` -> the targets of Section V.A.
-
-    The side of the cylinder (no caps) every 0.3 rad around and at 30 heights, at the radius
-    plus half the rope's radius (1 cm), as `dimrig.scenes.cylinder_targets` makes them; tried
-    on several cylinders, with partial credit.
-    """
-    exercise = "cylinder targets (Section V.A)"
+def check_approach(function):
+    """Chapter 6: `function(d0, speed, alpha, beta, steps)` -> the (steps + 1,) gaps of a
+    gripper that the task drives straight at an obstacle at `speed`, from the gap d0: each
+    step Eq. 13 (gamma = exp(-beta d), a push away as fast as the task) and then the clamp to
+    alpha. Where alpha beta < 1 the gaps settle at ln 2 / beta; above 1 they overshoot."""
+    exercise = "a gripper's approach to an obstacle (chapter 6)"
     verdicts = [
-        (case, _one_cylinder(exercise, function, center, radius, height))
-        for center, radius, height, case in CASES
+        (case, _one_approach(exercise, function, case_args)) for *case_args, case in APPROACH_CASES
     ]
     return combine(
         exercise,
         verdicts,
-        "630 targets on the side of every cylinder, just outside the surface",
-        max_points=POINTS,
+        "the gaps of Eq. 13 and the clamp, step after step",
+        max_points=APPROACH_POINTS,
     )
 
 
-def _one_cylinder(exercise, function, center, radius, height):
-    expected = cylinder_targets(center, radius, height)
-    done, result = same_points(
-        exercise, function, (center, radius, height), expected, "right on this cylinder"
-    )
+def _one_approach(exercise, function, args):
+    d0, speed, alpha, beta, steps = args
+    expected = library_approach(*args)
+    done, result = grade(exercise, function, tuple(args), expected, "right", "one gap per step")
     if done is not None:
         return done
-    messages = []
-    if len(result) != len(expected):
-        messages.append(
-            f"{len(result)} targets, expected {len(expected)}: 21 angles "
-            f"(0 to 2 pi in steps of 0.3 rad) times 30 heights, whatever the height"
-        )
-    rim = np.hypot(result[:, 0] - center[0], result[:, 1] - center[1])
-    on_rim = len(result) and np.allclose(rim, radius + 0.005, atol=1e-6)
-    if len(result) and np.allclose(rim, radius, atol=1e-6):
-        messages.append(
-            "the targets lie on the surface itself: put them half a rope radius "
-            "(5 mm) outside, where the rope's centre line can be"
-        )
-    elif len(result) and not on_rim:
-        worst = float(np.max(np.abs(rim - radius - 0.005)))
-        messages.append(
-            f"some targets are {worst:.3g} m off the circle they belong on, around the "
-            "cylinder's centre at half a rope radius (5 mm) outside the surface"
-        )
-    z = result[:, 2]
-    if np.any(z <= 1e-9) or np.any(z >= height - 1e-9):
-        messages.append(
-            "some targets are at z = 0 or z = height (or beyond): the caps and their rims "
-            "are not part of the task; 30 levels, each in the middle of its slice of the height"
-        )
-    levels = np.unique(expected[:, 2])
-    if not messages and not np.allclose(levels[np.abs(z[:, None] - levels).argmin(axis=1)], z):
-        messages.append(
-            "the heights are off: 30 levels that split this cylinder's height into equal "
-            "slices, one in the middle of each, whatever the height is (not a fixed spacing)"
-        )
-    if not messages and len(result) == len(expected) and on_rim:
-        angles = np.arctan2(result[:, 1] - center[1], result[:, 0] - center[0]) % (2 * np.pi)
-        wanted = np.arctan2(expected[:, 1] - center[1], expected[:, 0] - center[0]) % (2 * np.pi)
-        if not np.allclose(np.sort(angles), np.sort(wanted), atol=1e-6):
-            messages.append(
-                "the targets are on the right circle but at the wrong angles: every 0.3 rad "
-                "from 0, and np.cos and np.sin take radians, not degrees"
-            )
-    if not messages:
-        messages.append("the targets are not where expected; compare with a plot of yours")
-    return Feedback(exercise, False, messages)
+
+    def walk(velocity, clamp=True):
+        gaps = [d0]
+        for _ in range(steps):
+            v = velocity(gaps[-1])
+            gaps.append(gaps[-1] + (np.clip(v, -alpha, alpha) if clamp else v))
+        return np.array(gaps)
+
+    def gamma(d):
+        return np.exp(-beta * d)
+
+    diagnoses = [
+        (
+            walk(lambda d: -speed * (1 - 2 * gamma(d)), clamp=False),
+            "clamp every step to alpha (Algorithm 3): a step is never longer than alpha",
+        ),
+        (
+            walk(lambda d: -speed * (1 - gamma(d)) + gamma(d) * 1.0),
+            "the push is as fast as the task (the library's default), not 1 m a step",
+        ),
+        (
+            walk(lambda d: -speed + gamma(d) * speed),
+            "Eq. 13 blends: (1 - gamma) of the task's command plus gamma of the push, "
+            "not the whole task plus the push",
+        ),
+        (
+            walk(lambda d: -speed * (1 - 2 * np.exp(beta * d))),
+            "gamma = exp(-beta d) falls with the distance: 1 in contact, 0 far away",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["those are not the gaps of Eq. 13 and the clamp"])
 
 
 RHO_POINTS = 1  # the coverage task's error: a nearest-point query and a sum

@@ -41,14 +41,13 @@ def coverage_desired(points, targets, covered):
     return desired
 
 
-def cylinder_targets(center, radius, height):
-    targets = []
-    for j in range(30):
-        for angle in np.arange(0.0, 2 * np.pi, 0.3):
-            r = radius + 0.005
-            z = (j + 0.5) * height / 30
-            targets.append([center[0] + r * np.cos(angle), center[1] + r * np.sin(angle), z])
-    return np.array(targets)
+def approach(d0, speed, alpha, beta, steps):
+    gaps = [d0]
+    for _ in range(steps):
+        gamma = np.exp(-beta * gaps[-1])  # Eq. 12
+        velocity = (1 - gamma) * -speed + gamma * speed  # Eq. 13: the task, and a push as fast
+        gaps.append(gaps[-1] + np.clip(velocity, -alpha, alpha))  # Algorithm 3's clamp
+    return np.array(gaps)
 
 
 def table_targets(half, top, step):
@@ -153,8 +152,12 @@ def ucb1_choice(sums, squares, plays):
     return int(np.argmax(means + np.sqrt(16 * spread * np.log(n - 1) / plays)))
 
 
-def prediction_error(J, dq, dP):
-    return np.linalg.norm(J @ dq - dP) / np.linalg.norm(dP)
+def windowed_least_squares(J0, moves, window):
+    if len(moves) < window:
+        return J0
+    dQ = np.stack([dq for dq, _ in moves[-window:]], axis=1)
+    dP = np.stack([dp for _, dp in moves[-window:]], axis=1)
+    return J0 + (dP - J0 @ dQ) @ np.linalg.pinv(dQ)
 
 
 def escape_direction(pairs):
@@ -174,3 +177,47 @@ def strain_matrix(points, D):
     apart = D > 0
     strains[apart] = (E[apart] - D[apart]) / D[apart]
     return strains
+
+
+def mocap_quaternion(R):
+    R = np.asarray(R, dtype=float)
+    w2, x2, y2, z2 = (
+        1
+        + np.array([1, 1, -1, -1]) * R[0, 0]
+        + np.array([1, -1, 1, -1]) * R[1, 1]
+        + np.array([1, -1, -1, 1]) * R[2, 2]
+    ) / 4  # w^2, x^2, y^2, z^2
+    largest = int(np.argmax([w2, x2, y2, z2]))  # divide by the largest: never by a small number
+    if largest == 0:
+        w = np.sqrt(w2)
+        q = [
+            w,
+            (R[2, 1] - R[1, 2]) / (4 * w),
+            (R[0, 2] - R[2, 0]) / (4 * w),
+            (R[1, 0] - R[0, 1]) / (4 * w),
+        ]
+    elif largest == 1:
+        x = np.sqrt(x2)
+        q = [
+            (R[2, 1] - R[1, 2]) / (4 * x),
+            x,
+            (R[0, 1] + R[1, 0]) / (4 * x),
+            (R[0, 2] + R[2, 0]) / (4 * x),
+        ]
+    elif largest == 2:
+        y = np.sqrt(y2)
+        q = [
+            (R[0, 2] - R[2, 0]) / (4 * y),
+            (R[0, 1] + R[1, 0]) / (4 * y),
+            y,
+            (R[1, 2] + R[2, 1]) / (4 * y),
+        ]
+    else:
+        z = np.sqrt(z2)
+        q = [
+            (R[1, 0] - R[0, 1]) / (4 * z),
+            (R[0, 2] + R[2, 0]) / (4 * z),
+            (R[1, 2] + R[2, 1]) / (4 * z),
+            z,
+        ]
+    return np.array(q)
