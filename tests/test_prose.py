@@ -6,6 +6,8 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 BOOK = Path(__file__).resolve().parents[1] / "book"
 CHAPTERS = sorted(BOOK.glob("[0-9][0-9]-*.ipynb"))
 
@@ -69,3 +71,48 @@ def test_every_chapter_opens_with_its_goals_and_what_to_know_first():
         first = markdown_cells(chapter)[0]
         assert first.startswith(f"# Chapter {int(chapter.name[:2])} · "), chapter.name
         assert "**Learning goals.**" in first and "**What to know first:**" in first, chapter.name
+
+
+def test_a_stated_number_is_checked_in_reading_mode_only(monkeypatch):
+    from dimrig.infra.notebook import as_stated
+
+    monkeypatch.setenv("DIMRIG_TEST", "0")  # a reader's run
+    with pytest.raises(AssertionError, match="says the best k is 10, and this run measured 8"):
+        as_stated("the best k", 8.0, 10)
+    assert as_stated("rho", 10.04, 10, within=0.05) == 10.04
+    monkeypatch.setenv("DIMRIG_TEST", "1")  # the tests' short run: its numbers are its own
+    assert as_stated("the best k", 8.0, 10) == 8.0
+
+
+def test_every_chapter_states_its_measured_running_time():
+    from dimrig.course import running_times
+
+    record = running_times.recorded()
+    for chapter in CHAPTERS:
+        entry = record["chapters"].get(chapter.name)
+        assert entry, f"{chapter.name} is not measured: benchmarks/chapter_times.py --write"
+        said = running_times.sentence(entry, record["machine"], record["measured"])
+        assert running_times.stated(chapter) == said, chapter.name
+    cold = {
+        (name, engine): times["cold"]
+        for name, engines in record["chapters"].items()
+        for engine, times in engines.items()
+    }
+    (name, engine), longest = max(cold.items(), key=lambda item: item[1])
+    title = running_times.ENGINE_TITLES[engine]
+    page = re.sub(r"\s+", " ", (BOOK / "how-to-run.md").read_text())
+    assert f"the longest, chapter {int(name[:2])} on {title}, {longest:.0f} s" in page
+    assert longest < 90 and "under a minute and a half" in page
+
+
+def test_a_running_time_is_written_into_the_first_cell_and_replaced_there(tmp_path):
+    from dimrig.course import running_times
+
+    chapter = tmp_path / "00-a-chapter.ipynb"
+    cells = [{"cell_type": "markdown", "id": "c0", "metadata": {}, "source": ["# Chapter 0"]}]
+    chapter.write_text(json.dumps({"cells": cells, "metadata": {}, "nbformat": 4}))
+    running_times.stamp(chapter, running_times.MARK + " 5 s.")
+    running_times.stamp(chapter, running_times.MARK + " 6 s.")
+    first = "".join(json.loads(chapter.read_text())["cells"][0]["source"])
+    assert first == "# Chapter 0\n\n**Running time:** 6 s."
+    assert running_times.stated(chapter) == "**Running time:** 6 s."

@@ -128,3 +128,117 @@ def test_chapter_14_states_ext4(engine):
     else:
         assert rope[-1] - rope.min() > 10 and rope[-1] < rope[0]  # climbs back, below its start
     states(14, *text)
+
+
+def test_chapter_1_states_fig_1():
+    from scipy.optimize import curve_fit
+
+    table = np.loadtxt(
+        ROOT / "figures" / "fig1-diminishing-rigidity.csv", delimiter=",", skiprows=1
+    )
+    distance, sideways, towed = table.T
+    (k,), _ = curve_fit(lambda d, k: np.exp(-k * d), distance, sideways, p0=[10.0])
+    (k_towed,), _ = curve_fit(lambda d, k: np.exp(-k * d), distance, towed, p0=[10.0])
+    plateau = sideways[-1]
+    off = np.flatnonzero(np.abs(sideways - plateau) > 0.01)  # as the chapter finds it
+    assert abs(k_towed) < 0.05 and towed.min() >= 1.0 - 1e-9  # towed: every node all the way
+    states(
+        1,
+        f"the fit gives k = {k:.1f} per metre",
+        f"beyond {distance[off[-1] + 1]:.2f} m along the rope",
+        f"the same share of the gripper's motion, {100 * plateau:.0f} %",
+        f"with k = {k:.1f} per metre (the paper used 10)",
+    )
+
+
+def test_chapter_13_states_ext3():
+    ext3 = data("ext3-jacobian-models")
+    final = {}
+    for task, count in (("rope", 6), ("cloth", 7)):
+        labels = [str(x).split(": ", 1)[1] for x in ext3["labels"] if str(x).startswith(task)]
+        assert len(labels) == count
+        final[task] = {
+            label: np.median(ext3[f"{task}_{i}_errors"][:, -1]) for i, label in enumerate(labels)
+        }
+    rope, cloth = final["rope"], final["cloth"]
+    paper, bandit = "diminishing rigidity (the paper's)", "bandit over the models (KF-MANB)"
+    learned = {m: v for m, v in rope.items() if m.startswith(("adaptive", "least squares"))}
+    best_learned = min(learned, key=learned.get)
+    best_cloth = min(cloth, key=cloth.get)
+    assert min(rope, key=rope.get) == paper  # "the paper's model ends lowest"
+    states(
+        13,
+        f"paper's model ends lowest, at a median final $\\rho$ of {rope[paper]:.1f} m",
+        f"the bandit over the models ends at {rope[bandit]:.1f} m",
+        f"the best of the learned models, {best_learned}, at {rope[best_learned]:.1f} m",
+        f"{best_cloth} lowest at {cloth[best_cloth]:.1f} m, the paper's model at "
+        f"{cloth[paper]:.1f} m",
+    )
+
+
+def test_chapter_10_states_ext1():
+    ext1 = data("ext1-k-tuning")
+    tuners = ("fit", "ucb1", "kalman")
+
+    def rho(task, key, t):
+        return np.median(ext1[f"{task}_{key}_errors"][:, t])
+
+    def fixed(task):
+        keys = {name.split("_")[1] for name in ext1 if name.startswith(task + "_")}
+        return sorted(keys - set(tuners), key=float)
+
+    end = ext1["rope_fit_errors"].shape[1] - 1
+    rope_best = min(fixed("rope"), key=lambda k: rho("rope", k, end))
+    assert rope_best == "10.0" == min(fixed("rope"), key=lambda k: rho("rope", k, 300))
+    behind = {n: rho("rope", n, 300) / rho("rope", "10.0", 300) - 1 for n in ("kalman", "ucb1")}
+    at_end = {n: rho("rope", n, end) / rho("rope", "10.0", end) - 1 for n in ("kalman", "ucb1")}
+    assert max(at_end.values()) < 0.02  # "within 2 %"
+    cloth_end = ext1["cloth_fit_errors"].shape[1] - 1
+    cloth_best = min(fixed("cloth"), key=lambda k: rho("cloth", k, cloth_end))
+    tuned = [rho("cloth", n, cloth_end) for n in tuners]
+    short = [t / rho("cloth", cloth_best, cloth_end) - 1 for t in tuned]
+    states(
+        10,
+        f"part-way ($\\rho$ {rho('rope', '10.0', 300):.1f} m after 300 commands) and at the end "
+        f"({rho('rope', '10.0', end):.1f} m)",
+        f"Kalman by {100 * behind['kalman']:.0f} % and UCB1 by {100 * behind['ucb1']:.0f} %",
+        f"({rho('rope', 'kalman', end):.1f} and {rho('rope', 'ucb1', end):.1f} m)",
+        f"the fit never winds the rope ({rho('rope', 'fit', end):.1f} m at the end)",
+        f"the best fixed $k$ is {float(cloth_best):g} per m, not the paper's 14",
+        f"it ends at {rho('cloth', cloth_best, cloth_end):.1f} m against the paper's "
+        f"{rho('cloth', '14.0', cloth_end):.1f} m",
+        f"the tuners end between {min(tuned):.1f} and {max(tuned):.1f} m, "
+        f"{100 * min(short):.0f} % to {100 * max(short):.0f} % behind it",
+    )
+    assert rho("rope", "fit", end) > 0.9 * rho("rope", "fit", 0)  # "never winds"
+
+
+def test_chapter_7_states_fig_7():
+    fig7 = data("fig7-cloth-spreading-noise")
+    rho, coverage, sigmas = fig7["errors"], fig7["extra"], fig7["values"]
+    diverged = int(np.sum(rho[:, :, -1] > rho[:, :, 0]))
+    assert diverged == 0 and sigmas[0] == 0 and np.isclose(sigmas[-1], 0.02)
+    states(
+        7,
+        f"none of the {rho.shape[0] * rho.shape[1]} runs of the book's Fig. 7",
+        f"falls only from {np.median(coverage[0, :, -1]):.0f} % without noise to "
+        f"{np.median(coverage[-1, :, -1]):.0f} % at 20 mm",
+    )
+
+
+def test_chapter_8_states_fig_6():
+    fig6 = data("fig6-collaborative-folding")
+    pauses = fig6["frames"][
+        2:-1
+    ]  # the snapshots: the start, half the first pause, each pause's end
+    rho = fig6["errors"][pauses]
+    pairs = 98  # the 14 x 14 cloth's matched pairs, one per node of the user's half
+    states(
+        8,
+        f"$\\rho$ over the {pairs} matched pairs is "
+        + ", ".join(f"{r:.2f}" for r in rho[:-1])
+        + f" and {rho[-1]:.2f} m at the ends of the user's three pauses",
+        "a mean gap of "
+        + ", ".join(f"{1000 * r / pairs:.0f}" for r in rho[:-1])
+        + f" and {1000 * rho[-1] / pairs:.0f} mm a pair",
+    )

@@ -14,9 +14,12 @@ chapter states is the time measured; a test holds every chapter to the file.
 import json
 from pathlib import Path
 
+import numpy as np
+
 BOOK = Path(__file__).resolve().parents[2] / "book"
 TIMES = BOOK / "running-times.json"
 MARK = "**Running time:**"
+HELPED = 0.8  # a chapter is said to run faster once the figures are made below this share
 ENGINE_TITLES = {"bullet": "pybullet", "mujoco": "MuJoCo"}
 
 
@@ -42,12 +45,16 @@ def sentence(entry, machine, measured):
     **Running time:** from a fresh copy of the book, 30 s on pybullet and 65 s on MuJoCo;
     once the book's figures have been made on this machine, 10 s and 20 s (measured on a
     2-core machine, 2026-12-25).
+    >>> print(sentence({"bullet": {"cold": 11, "warm": 15}}, "a 2-core machine", "2026-12-25"))
+    **Running time:** 10 s from a fresh copy of the book (measured on a 2-core machine, 2026-12-25).
     """
     engines = [e for e in ENGINE_TITLES if e in entry]
     if not engines:
         raise ValueError(f"entry must hold an engine's times ({', '.join(ENGINE_TITLES)})")
     cold = [duration(entry[e]["cold"]) for e in engines]
     warm = [duration(entry[e]["warm"]) for e in engines if "warm" in entry[e]]
+    if not all(entry[e].get("warm", np.inf) < HELPED * entry[e]["cold"] for e in engines):
+        warm = []  # a chapter that reads no runs: the figures make no difference to it
     if len(set(cold)) == 1 and len(set(warm)) <= 1:  # the engine makes no difference
         text = f"{MARK} {cold[0]} from a fresh copy of the book"
         text += (
@@ -57,9 +64,8 @@ def sentence(entry, machine, measured):
         on = " and ".join(f"{c} on {ENGINE_TITLES[e]}" for c, e in zip(cold, engines, strict=True))
         text = f"{MARK} from a fresh copy of the book, {on}"
         if len(warm) == len(engines):
-            text += (
-                f"; once the book's figures have been made on this machine, {' and '.join(warm)}"
-            )
+            both = f"{warm[0]} on both" if len(set(warm)) == 1 else " and ".join(warm)
+            text += f"; once the book's figures have been made on this machine, {both}"
     return f"{text} (measured on {machine}, {measured})."
 
 

@@ -60,6 +60,24 @@ def full_or_short(full, short):
     return short if test_mode() else full
 
 
+def as_stated(what, measured, said, within=0.0):
+    """Check, in reading mode, that the number a chapter's prose states for `what` (`said`) is
+    the one its run measured, to within `within`: a chapter whose results moved stops with an
+    AssertionError naming the sentence to rewrite, whenever the book is built (`make site`, the
+    teacher's edition) or read. In the tests' short runs it checks nothing: their numbers are
+    not the prose's. Returns `measured`.
+
+    >>> as_stated("the best k", 10.0, 10)
+    10.0
+    """
+    if not test_mode() and not abs(measured - said) <= within:
+        raise AssertionError(
+            f"the chapter says {what} is {said}, and this run measured {measured:.6g}: "
+            "the prose is out of date"
+        )
+    return measured
+
+
 def replay_path(name):
     """Where a chapter writes its replay page `name`: beside the notebook when a person reads
     it (to open again later), in a fresh scratch folder when the tests run it."""
