@@ -32,29 +32,33 @@ APPROACH_WRONG = [
 ]
 
 
-# -- table -------------------------------------------------------------------------------------
+# -- a gripper's patch and Eq. 6's turn column ----------------------------------------------
 
 
-def table(half, top, step, stop=1e-9, z=None):
-    xs = np.arange(-half, half + stop, step)
-    x, y = np.meshgrid(xs, xs)
-    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top if z is None else z)]
+def turn_with(lever="grasp", weigh=True, nearest="along", sign=1.0):
+    """The turn column, with one knob per mistake."""
+
+    def answer(points, D, grasped, v, k):
+        grasped = np.asarray(grasped)
+        if nearest == "along":
+            c = grasped[np.argmin(D[:, grasped], axis=1)]
+        else:
+            c = grasped[
+                np.argmin(np.linalg.norm(points[:, None] - points[grasped][None], axis=2), 1)
+            ]
+        w = np.exp(-k * D[np.arange(len(points)), c]) if weigh else np.ones(len(points))
+        r = points[c] - v if lever == "grasp" else points - v
+        return sign * w[:, None] * np.cross([0.0, 0.0, 1.0], r)
+
+    return answer
 
 
-def table_by_linspace(half, top, step):
-    xs = np.linspace(-half, half, round(2 * half / step) + 1)
-    x, y = np.meshgrid(xs, xs)
-    return np.c_[x.ravel(), y.ravel(), np.full(x.size, top)]
-
-
-TABLE_WRONG = [
-    (lambda h, t, s: table(h, t, s, z=0.0), "z = top"),
-    (lambda h, t, s: table(h, t, s, stop=-1e-9), "far edges"),  # np.arange(-h, h, s)
-    (lambda h, t, s: table(h, t, s, stop=s), "off the table"),  # right on the old case
-    (table_by_linspace, "not `step` apart"),  # right on the old case
-    (lambda h, t, s: table(h, t, s)[:40], "expected 81"),
-    (lambda h, t, s: table(h, t, s) + [0.01, 0, 0], "off the table"),
-    (lambda h, t, s: table(0.2, t, s), "targets, expected"),  # the old half, always
+TURN_WRONG = [
+    (turn_with(lever="point"), "not p_i - v"),
+    (turn_with(weigh=False), "rigidity w"),
+    (turn_with(nearest="air"), "not through the air"),
+    (turn_with(sign=-1.0), "not r x e_z"),
+    (lambda points, D, grasped, v, k: np.zeros((len(points), 3)), "not w(i)"),
 ]
 
 
@@ -433,30 +437,32 @@ MIRROR_TWIST_WRONG = [
 ]
 
 
-def strain_from(relative_to, absolute=False, upper=False):
-    def answer(points, D):
-        E = np.linalg.norm(points[:, None] - points[None], axis=2)
-        out = np.zeros_like(D)
-        apart = D > 0
-        out[apart] = (E - D)[apart] / relative_to(E, D)[apart]
-        out = np.abs(out) if absolute else out
-        return np.triu(out) if upper else out
+def cosines_of(inverse=np.linalg.pinv, parts=3, normalise=True, second=lambda d, c: c):
+    """Each gripper's cosine between its two parts of Eq. 10, with one knob per mistake."""
+
+    def answer(J, desired, correction):
+        task = (inverse(J) @ desired).reshape(-1, 6)[:, :parts]
+        fix = (inverse(J) @ second(desired, correction)).reshape(-1, 6)[:, :parts]
+        dot = np.sum(task * fix, axis=1)
+        if not normalise:
+            return dot
+        return dot / (np.linalg.norm(task, axis=1) * np.linalg.norm(fix, axis=1))
 
     return answer
 
 
-STRAIN_MATRIX_WRONG = [
-    (lambda points, D: np.linalg.norm(points[:, None] - points[None], axis=2) - D, "divide by D"),
-    (strain_from(lambda E, D: D, absolute=True), "keep the sign"),
-    (strain_from(lambda E, D: E), "not by E"),
-    (strain_from(lambda E, D: D, upper=True), "symmetric"),
-    (strain_from(lambda E, D: 2 * D), "that is not"),
+OPPOSITION_WRONG = [
+    (cosines_of(inverse=np.transpose), "not the transpose"),
+    (cosines_of(parts=6), "translations only"),
+    (cosines_of(normalise=False), "both lengths"),
+    (cosines_of(second=lambda d, c: d + c), "not the task with their sum"),
+    (lambda J, d, c: -cosines_of()(J, d, c), "not the cosines"),
 ]
 
 
 BANK = [
     (exercises.check_approach, S.approach, APPROACH_WRONG),
-    (exercises.check_table_targets, table, TABLE_WRONG),
+    (exercises.check_turn_column, S.turn_column, TURN_WRONG),
     (exercises.check_reflection, S.reflection, REFLECTION_WRONG),
     (exercises.check_strain, S.strain, STRAIN_WRONG),
     (exercises.check_ucb1_normal_index, S.ucb1_normal_index, UCB1_WRONG),
@@ -475,7 +481,7 @@ BANK = [
     (exercises.check_windowed_least_squares, S.windowed_least_squares, WINDOW_WRONG),
     (exercises.check_escape_direction, S.escape_direction, ESCAPE_WRONG),
     (exercises.check_mirror_twist, S.mirror_twist, MIRROR_TWIST_WRONG),
-    (exercises.check_strain_matrix, S.strain_matrix, STRAIN_MATRIX_WRONG),
+    (exercises.check_opposition, S.opposition, OPPOSITION_WRONG),
 ]
 IDS = [check.__name__ for check, _, _ in BANK]
 
@@ -496,8 +502,6 @@ def test_a_right_answer_gets_every_point_and_each_wrong_one_fewer(check, right, 
 PASSED_THE_OLD_CASE = [
     (exercises.check_strain, strain_neighbours_only),
     (exercises.check_strain, strain_along_x),
-    (exercises.check_table_targets, lambda h, t, s: table(h, t, s, stop=s)),
-    (exercises.check_table_targets, table_by_linspace),
     (exercises.check_reflection, REFLECTION_WRONG[-1][0]),
     (exercises.check_finite_difference_column, COLUMN_WRONG[-1][0]),
 ]
@@ -508,14 +512,6 @@ def test_answers_right_on_one_input_only_get_partial_credit(check, wrong):
     """Right on the first case (the old single one), wrong on another: some points, not all."""
     verdict = check(wrong)
     assert not verdict.passed and 0 < verdict.points < verdict.max_points, verdict
-
-
-def test_the_table_follows_the_library_at_steps_that_do_not_divide_it():
-    from dimrig.scenes import table_targets
-
-    targets = table_targets(0.2, 0.3, 0.03)
-    assert len(targets) == 14 * 14 and targets[:, 0].max() <= 0.2
-    assert np.allclose(np.unique(targets[:, 0]), table(0.2, 0.3, 0.03)[:14, 0])
 
 
 def test_no_feedback_prints_the_expected_arrays():

@@ -57,12 +57,6 @@ def broken(*args):
     raise KeyError("oops")
 
 
-def without_far_edges(half, top, step):
-    """np.arange stops before its end: the targets miss x = +half and y = +half."""
-    xs = np.arange(-half, half, step)
-    return np.array([[x, y, top] for y in xs for x in xs])
-
-
 def projected_onto_the_plane(points, plane_point, normal):
     return points - ((points - plane_point) @ normal)[:, None] * normal
 
@@ -191,13 +185,12 @@ CHECKS = [
         ],
     ),
     (
-        exercises.check_table_targets,
-        S.table_targets,
+        exercises.check_turn_column,
+        S.turn_column,
         [
-            (without_far_edges, "far edges"),
-            (lambda h, t, s: S.table_targets(h, 0.0, s), "z = top"),
-            (lambda h, t, s: S.table_targets(h, t, s)[:40], "expected 81"),
-            (lambda h, t, s: S.table_targets(h, t, s) + [0.01, 0, 0], "off the table"),
+            (lambda p, D, g, v, k: S.turn_column(p, D, g, v, 0.0), "rigidity w"),
+            (lambda p, D, g, v, k: -S.turn_column(p, D, g, v, k), "not r x e_z"),
+            (lambda p, D, g, v, k: np.zeros((len(p), 3)), "not w(i)"),
         ],
     ),
     (

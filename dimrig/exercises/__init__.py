@@ -34,7 +34,7 @@ from .beyond import (
     check_finite_difference_column,
 )
 from .clamp import check_clamp_step, check_weighted_clamp
-from .cloth import check_mirror_twist, check_reflection, check_table_targets
+from .cloth import check_mirror_twist, check_reflection, check_turn_column
 from .engines import check_held_point, check_mocap_quaternion
 from .feedback import Feedback
 from .jacobian_blocks import check_point_velocity, check_rotation_block
@@ -47,7 +47,7 @@ from .obstacles import (
 from .registry import EXERCISES
 from .rigidity import check_geodesic_distances, check_rigidity
 from .rope import check_approach, check_winding_rho
-from .strain import check_strain, check_strain_matrix
+from .strain import check_opposition, check_strain
 from .stretching import check_stretched_pairs, check_stretching_correction
 
 __all__ = [
@@ -66,15 +66,15 @@ __all__ = [
     "check_mirror_twist",
     "check_mocap_quaternion",
     "check_null_space_projector",
+    "check_opposition",
     "check_point_velocity",
     "check_reflection",
     "check_rigidity",
     "check_rotation_block",
     "check_strain",
-    "check_strain_matrix",
     "check_stretched_pairs",
     "check_stretching_correction",
-    "check_table_targets",
+    "check_turn_column",
     "check_ucb1_choice",
     "check_ucb1_normal_index",
     "check_weighted_clamp",

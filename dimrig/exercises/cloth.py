@@ -1,88 +1,97 @@
-"""Chapters 7 and 8: the table's targets (Section V.B), the reflection across the plane of
-symmetry and a mirrored twist (Section V.C). (The clamp in the paper's units is in `clamp`,
+"""Chapters 7 and 8: the turn column of a gripper's patch (Eq. 6), the reflection across the
+plane of symmetry and a mirrored twist (Section V.C). (The clamp in the paper's units is in `clamp`,
 chapter 9's strain in `strain`.)"""
 
 import numpy as np
 
-from ..scenes import table_targets
 from ..tasks import reflect
-from .feedback import Feedback, call, combine, diagnose, grade, same_points
+from .feedback import Feedback, call, combine, diagnose, grade
 from .registry import checked
 
 # each exercise's weight, by how much it asks
-TABLE_POINTS = 2
+TURN_POINTS = 2
 REFLECTION_POINTS = 2
 
-# (half, top, step, what the case is): steps that divide the table and steps that do not
-TABLE_CASES = [
-    (0.2, 0.3, 0.05, "the chapter's table every 5 cm"),
-    (0.2, 0.3, 0.03, "a step of 3 cm, which does not divide the table"),
-    (0.2, 0.75, 0.07, "a higher table every 7 cm, which does not divide it"),
-    (0.25, 0.5, 0.025, "a larger table every 2.5 cm"),
-]
+
+def _patches():
+    """(points, D, grasped, gripper position, k, what the case is): cloths held by patches."""
+    from ..jacobian import geodesic_distances
+    from ..scenes import flat_grid, grid_edges
+
+    cases = []
+    for n, spacing, grasped, k, what in (
+        (5, 0.036, [0, 1, 5, 6], 14.0, "the chapter's 2 x 2 patch at a corner"),
+        (6, 0.02, [14, 15, 20, 21], 10.0, "a 2 x 2 patch in the middle of the cloth"),
+        (4, 0.05, [0, 1, 2], 5.0, "three nodes of an edge"),
+    ):
+        rest = flat_grid(n, spacing * (n - 1))
+        points = rest + np.random.default_rng(n).normal(scale=0.002, size=rest.shape)
+        D = geodesic_distances(rest, grid_edges(n))
+        cases.append((points, D, grasped, points[grasped].mean(axis=0), k, what))
+    # a cloth folded in half across x, held by two nodes of its near edge's left half: its right
+    # half lies over its left, so a node's nearest grasped node through the air is the wrong one
+    n, side = 6, 0.2
+    rest = flat_grid(n, side)
+    folded = rest.copy()
+    over = folded[:, 0] > side / 2
+    folded[over, 0] = side - folded[over, 0]
+    folded[over, 2] = 0.01
+    grasped = [0, 2]
+    D = geodesic_distances(rest, grid_edges(n))
+    cases.append((folded, D, grasped, folded[grasped].mean(axis=0), 8.0, "a cloth folded in half"))
+    return cases
 
 
-@checked(
-    "07.1",
-    "table_targets_by_hand",
-    TABLE_POINTS,
-    forbids=("dimrig.scenes:table_targets",),
-)
-def check_table_targets(function):
-    """Chapter 7: `function(half, top, step)` -> the targets of Section V.B.
-
-    The square table top, x and y from -half every `step` metres up to +half (included when
-    the step reaches it, never beyond the table), at the height of the top, as
-    `dimrig.scenes.table_targets` makes them; tried on several tables and steps.
-    """
-    exercise = "table targets (Section V.B)"
+@checked("07.1", "turn_column", TURN_POINTS, forbids=("dimrig.jacobian:jacobian",))
+def check_turn_column(function):
+    """Chapter 7: `function(points, D, grasped, v, k)` -> (P, 3), the column of Eq. 6 for a
+    turn about z of the one gripper at v holding the nodes `grasped` (its axes the world's):
+    w(i) (e_z x (c(i) - v)), c(i) the grasped node nearest point i along the cloth (Eq. 3),
+    w(i) = exp(-k D[i, c(i)]) (Eq. 4)."""
+    exercise = "the turn column of a gripper's patch (chapter 7)"
     verdicts = [
-        (case, _one_table(exercise, function, half, top, step))
-        for half, top, step, case in TABLE_CASES
+        (case, _one_turn(exercise, function, points, D, grasped, v, k))
+        for points, D, grasped, v, k, case in _patches()
     ]
-    return combine(exercise, verdicts, "edge to edge on every table top, every step", TABLE_POINTS)
+    return combine(exercise, verdicts, "every node turns as its nearest grasped node", TURN_POINTS)
 
 
-def _one_table(exercise, function, half, top, step):
-    expected = table_targets(half, top, step)
-    done, result = same_points(exercise, function, (half, top, step), expected, "right")
+def _one_turn(exercise, function, points, D, grasped, v, k):
+    from ..jacobian import jacobian
+    from ..kinematics import pose_from
+
+    J = jacobian(points, [pose_from(translation=v)], [grasped], D, k)
+    expected = J[:, 5].reshape(-1, 3)
+    done, result = grade(
+        exercise, function, (points, D, np.array(grasped), v, k), expected, "right", "(P, 3)"
+    )
     if done is not None:
         return done
-    messages = []
-    if len(result) and not np.allclose(result[:, 2], top, atol=1e-9):
-        messages.append(
-            "the targets must lie on the table top, at z = top: the cloth covers the top, "
-            "not the floor"
-        )
-    if len(result) and np.any(np.abs(result[:, :2]) > half + 1e-9):
-        messages.append(
-            "some targets are off the table, past -half or +half; np.arange(-half, half + step, "
-            "step), for one, adds a row past the edge when the step does not divide the table: "
-            "stop at the last step that stays on it"
-        )
-    elif len(result) and np.all(result[:, :2].max(axis=0) < expected[:, :2].max() - step / 2):
-        messages.append(
-            "the far edges x = +half and y = +half are missing: np.arange(a, b, step) stops "
-            "before b; go a little past half (half + step / 2 is too far when the step does "
-            "not divide the table: a tiny margin such as 1e-9 is enough)"
-        )
-    if not messages and len(result):
-        xs = np.unique(np.round(result[:, 0], 9))
-        if len(xs) > 1 and not np.allclose(np.diff(xs), step, atol=1e-6):
-            messages.append(
-                "neighbouring targets are not `step` apart: start at -half and add the step "
-                "while you stay on the table; np.linspace spreads the points evenly, which "
-                "changes the spacing when the step does not divide the table"
-            )
-    if len(result) != len(expected):
-        side = int(np.sqrt(len(expected)))
-        messages.append(
-            f"{len(result)} targets, expected {len(expected)}: {side} x {side}, from -half "
-            "every step up to +half"
-        )
-    if not messages:
-        messages.append("the targets are not where expected; compare with a plot of yours")
-    return Feedback(exercise, False, messages)
+    nearest = np.asarray(grasped)[np.argmin(D[:, grasped], axis=1)]
+    w = np.exp(-k * D[np.arange(len(points)), nearest])
+    z = np.array([0.0, 0.0, 1.0])
+    spatial = np.asarray(grasped)[
+        np.argmin(np.linalg.norm(points[:, None] - points[grasped][None], axis=2), axis=1)
+    ]
+    diagnoses = [
+        (
+            w[:, None] * np.cross(z, points - v),
+            "Eq. 6's lever arm is r = c(i) - v, the grasped node nearest the point, not p_i - v",
+        ),
+        (np.cross(z, points[nearest] - v), "weigh each point's column by its rigidity w (Eq. 4)"),
+        (
+            np.exp(-k * D[np.arange(len(points)), spatial])[:, None]
+            * np.cross(z, points[spatial] - v),
+            "the nearest grasped node along the cloth (D, Eq. 3), not through the air",
+        ),
+        (
+            w[:, None] * np.cross(points[nearest] - v, z),
+            "e_z x r, not r x e_z: a turn about +z moves a point at +x toward +y",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["that is not w(i) (e_z x (c(i) - v)) for every point"])
 
 
 def _planes():

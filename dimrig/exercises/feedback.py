@@ -20,7 +20,6 @@ import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 TIMEOUT = 10.0  # seconds an answer may run
 
@@ -333,24 +332,6 @@ def diagnose(exercise, result, diagnoses):
         if np.shape(wrong) == result.shape and np.allclose(result, wrong, atol=1e-9):
             return Feedback(exercise, False, [message])
     return None
-
-
-def same_points(exercise, function, args, expected, praise):
-    """(Feedback, None) when the answer is settled, right or of the wrong shape; else
-    (None, result) for the checker to diagnose. The points may come in any order."""
-    result, failure = call(exercise, function, args)
-    if failure is not None:
-        return failure, None
-    if result.ndim != 2 or result.shape[1] != 3:
-        return Feedback(
-            exercise, False, [f"return one row (x, y, z) per target, got shape {result.shape}"]
-        ), None
-    # the same set of points, in any order: every row has its twin in the expected set
-    if result.shape == expected.shape and np.allclose(
-        cKDTree(expected).query(result)[0], 0.0, atol=1e-9
-    ):
-        return Feedback(exercise, True, [praise]), None
-    return None, result
 
 
 def combine(exercise, verdicts, praise, max_points=1.0, unscored=()):

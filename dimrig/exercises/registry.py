@@ -34,7 +34,7 @@ class CheckedExercise:
 
     @property
     def solution(self):
-        """The teacher's answer: `solutions.table_targets` for `check_table_targets`."""
+        """The teacher's answer: `solutions.turn_column` for `check_turn_column`."""
         from . import solutions
 
         return getattr(solutions, self.checker.__name__.removeprefix("check_"))

@@ -50,10 +50,11 @@ def approach(d0, speed, alpha, beta, steps):
     return np.array(gaps)
 
 
-def table_targets(half, top, step):
-    # every step from -half while on the table: both edges when the step divides the table
-    xs = np.arange(-half, half + 1e-9, step)
-    return np.array([[x, y, top] for y in xs for x in xs])
+def turn_column(points, D, grasped, v, k):
+    nearest = np.asarray(grasped)[np.argmin(D[:, grasped], axis=1)]  # Eq. 3, along the cloth
+    w = np.exp(-k * D[np.arange(len(points)), nearest])  # Eq. 4
+    lever = points[nearest] - v  # Eq. 6's r = c(i) - v
+    return w[:, None] * np.cross([0.0, 0.0, 1.0], lever)
 
 
 def reflection(points, plane_point, normal):
@@ -171,12 +172,12 @@ def mirror_twist(twist, normal):
     return np.r_[v - 2 * (v @ normal) * normal, 2 * (w @ normal) * normal - w]
 
 
-def strain_matrix(points, D):
-    E = np.linalg.norm(points[:, None] - points[None], axis=2)
-    strains = np.zeros_like(D)
-    apart = D > 0
-    strains[apart] = (E[apart] - D[apart]) / D[apart]
-    return strains
+def opposition(J, desired, correction):
+    inverse = np.linalg.pinv(J)
+    task = (inverse @ desired).reshape(-1, 6)[:, :3]  # each gripper's translation, from the task
+    fix = (inverse @ correction).reshape(-1, 6)[:, :3]  # and from Algorithm 1
+    dot = np.sum(task * fix, axis=1)
+    return dot / (np.linalg.norm(task, axis=1) * np.linalg.norm(fix, axis=1))
 
 
 def mocap_quaternion(R):

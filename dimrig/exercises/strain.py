@@ -115,41 +115,83 @@ def _one_strain(exercise, function, points, D):
     return Feedback(exercise, False, [message])
 
 
-STRAIN_MATRIX_POINTS = 1  # the strain of every pair, before the largest is taken
+OPPOSITION_POINTS = 2  # Eq. 10 split in two, and the two parts compared gripper by gripper
 
 
-def _strain_matrix_case(exercise, function, points, D):
-    E = np.linalg.norm(points[:, None] - points[None], axis=2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        expected = np.where(D > 0, (E - D) / D, 0.0)
-    done, result = grade(exercise, function, (points, D), expected, "right", "(P, P)")
-    if done is not None:
-        return done
-    with np.errstate(divide="ignore", invalid="ignore"):
-        diagnoses = [
-            (E - D, "divide by D: strain is relative to the natural length"),
-            (np.abs(expected), "keep the sign: a squeezed pair has a negative strain"),
-            (np.where(D > 0, (E - D) / E, 0.0), "divide by D, the length at rest, not by E"),
-            (np.triu(expected), "the matrix is symmetric: fill both (i, j) and (j, i)"),
-        ]
-    if (named := diagnose(exercise, result, diagnoses)) is not None:
-        return named
-    return Feedback(exercise, False, ["that is not (E_ij - D_ij) / D_ij, with 0 on the diagonal"])
+def _commands():
+    """(J, desired, correction, what the case is): full-rank J of several points."""
+    rng = np.random.default_rng(910)
+    cases = []
+    for points, grippers, what in (
+        (6, 2, "two grippers, six points"),
+        (10, 3, "three grippers, ten points"),
+        (4, 1, "one gripper"),
+    ):
+        J = rng.normal(size=(3 * points, 6 * grippers))
+        desired = rng.normal(size=3 * points)
+        correction = -0.5 * desired + rng.normal(scale=0.5, size=3 * points)  # mostly against
+        cases.append((J, desired, correction, what))
+    return cases
 
 
-@checked(
-    "09.5",
-    "strain_matrix",
-    STRAIN_MATRIX_POINTS,
-    forbids=STRAIN_FORBIDS,
-)
-def check_strain_matrix(function):
-    """Chapter 9: `function(points, D)` -> (P, P), the strain (E_ij - D_ij) / D_ij of every
-    pair, 0 on the diagonal; on the strain exercise's cases."""
-    exercise = "the strain of every pair (Section V.D)"
+def _cosines(inverse, desired, correction, parts=slice(0, 3)):
+    """Each gripper's cosine between (its `parts` of) inverse @ desired and inverse @ correction."""
+    task = (inverse @ desired).reshape(-1, 6)[:, parts]
+    fix = (inverse @ correction).reshape(-1, 6)[:, parts]
+    return np.einsum("gi,gi->g", task, fix) / (
+        np.linalg.norm(task, axis=1) * np.linalg.norm(fix, axis=1)
+    )
+
+
+@checked("09.5", "opposition", OPPOSITION_POINTS)
+def check_opposition(function):
+    """Chapter 9: `function(J, desired, correction)` -> (G,), for each gripper the cosine
+    between the translation the task asks of it, J+ dP, and the one Algorithm 1 asks, J+ dP_s:
+    Eq. 10's two parts, -1 where they cancel."""
+    exercise = "Eq. 10's two parts, gripper by gripper (chapter 9)"
     verdicts = [
-        (case, _strain_matrix_case(exercise, function, points, D)) for points, D, case in _clouds()
+        (case, _one_opposition(exercise, function, J, desired, correction))
+        for J, desired, correction, case in _commands()
     ]
     return combine(
-        exercise, verdicts, "(E_ij - D_ij) / D_ij, signed, 0 where i = j", STRAIN_MATRIX_POINTS
+        exercise,
+        verdicts,
+        "the cosine between each gripper's two translations",
+        OPPOSITION_POINTS,
     )
+
+
+def _one_opposition(exercise, function, J, desired, correction):
+    from ..solve import pseudo_inverse
+
+    inverse = pseudo_inverse(J)
+    expected = _cosines(inverse, desired, correction)
+    done, result = grade(
+        exercise, function, (J, desired, correction), expected, "right", "one cosine a gripper"
+    )
+    if done is not None:
+        return done
+    task = (inverse @ desired).reshape(-1, 6)[:, :3]
+    fix = (inverse @ correction).reshape(-1, 6)[:, :3]
+    diagnoses = [
+        (
+            _cosines(J.T, desired, correction),
+            "J+ is the pseudo-inverse (Eq. 9), not the transpose: np.linalg.pinv(J)",
+        ),
+        (
+            _cosines(inverse, desired, correction, slice(0, 6)),
+            "compare the translations only, the first three of each gripper's six",
+        ),
+        (
+            np.einsum("gi,gi->g", task, fix),
+            "divide the dot product by both lengths: a cosine lies between -1 and 1",
+        ),
+        (
+            _cosines(inverse, desired, desired + correction),
+            "compare the two parts, J+ dP and J+ dP_s, each on its own, not the task with "
+            "their sum",
+        ),
+    ]
+    if (named := diagnose(exercise, result, diagnoses)) is not None:
+        return named
+    return Feedback(exercise, False, ["those are not the cosines of each gripper's two parts"])
