@@ -57,7 +57,7 @@ def _project_files():
             text=True,
             check=True,
         ).stdout.split()
-        inside = [PROJECT / name for name in listed]
+        inside = [PROJECT / name for name in listed if (PROJECT / name).is_file()]  # not deleted
     except (OSError, subprocess.CalledProcessError):  # an installed copy, not a clone
         inside = [
             path

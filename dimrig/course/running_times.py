@@ -12,9 +12,8 @@ chapter states is the time measured; a test holds every chapter to the file.
 """
 
 import json
+import math
 from pathlib import Path
-
-import numpy as np
 
 BOOK = Path(__file__).resolve().parents[2] / "book"
 TIMES = BOOK / "running-times.json"
@@ -53,7 +52,7 @@ def sentence(entry, machine, measured):
         raise ValueError(f"entry must hold an engine's times ({', '.join(ENGINE_TITLES)})")
     cold = [duration(entry[e]["cold"]) for e in engines]
     warm = [duration(entry[e]["warm"]) for e in engines if "warm" in entry[e]]
-    if not all(entry[e].get("warm", np.inf) < HELPED * entry[e]["cold"] for e in engines):
+    if not all(entry[e].get("warm", math.inf) < HELPED * entry[e]["cold"] for e in engines):
         warm = []  # a chapter that reads no runs: the figures make no difference to it
     if len(set(cold)) == 1 and len(set(warm)) <= 1:  # the engine makes no difference
         text = f"{MARK} {cold[0]} from a fresh copy of the book"

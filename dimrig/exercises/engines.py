@@ -91,6 +91,11 @@ def _rotations():
     ]
 
 
+def _same_turn(q, expected):
+    """Whether q is `expected` up to its sign: q and -q are the same turn."""
+    return np.allclose(q, expected, atol=1e-9) or np.allclose(q, -expected, atol=1e-9)
+
+
 def _one_quaternion(exercise, function, R):
     from ..kinematics import quaternion_from_rotation
 
@@ -98,37 +103,27 @@ def _one_quaternion(exercise, function, R):
     result, failure = call(exercise, function, (R,), expected, "four numbers, (w, x, y, z)")
     if failure is not None:
         return failure
-    if np.allclose(result, expected, atol=1e-9) or np.allclose(result, -expected, atol=1e-9):
+    if _same_turn(result, expected):
         return Feedback(exercise, True, ["right"])
-    w, x, y, z = expected
-    for sign in (1, -1):
-        if np.allclose(result, sign * np.array([x, y, z, w]), atol=1e-9):
-            return Feedback(
-                exercise,
-                False,
-                ["MuJoCo writes the scalar first, (w, x, y, z); pybullet and scipy write it last"],
-            )
-        if np.allclose(result, sign * np.array([w, -x, -y, -z]), atol=1e-9):
-            return Feedback(
-                exercise,
-                False,
-                [
-                    "that is the opposite turn's quaternion (the vector part's signs flipped): "
-                    "x = (R[2, 1] - R[1, 2]) / 4w, not (R[1, 2] - R[2, 1]) / 4w"
-                ],
-            )
     length = np.linalg.norm(result)
-    if (
-        length > 0
-        and not np.isclose(length, 1.0)
-        and (
-            np.allclose(result / length, expected, atol=1e-9)
-            or np.allclose(result / length, -expected, atol=1e-9)
-        )
-    ):
-        return Feedback(
-            exercise, False, [f"a rotation's quaternion has length 1, yours {length:.3g}"]
-        )
+    diagnoses = [
+        (
+            np.roll(expected, -1),
+            "MuJoCo writes the scalar first, (w, x, y, z); pybullet and scipy write it last",
+        ),
+        (
+            expected * [1, -1, -1, -1],
+            "that is the opposite turn's quaternion (the vector part's signs flipped): "
+            "x = (R[2, 1] - R[1, 2]) / 4w, not (R[1, 2] - R[2, 1]) / 4w",
+        ),
+        (
+            expected * length,
+            f"a rotation's quaternion has length 1, yours {length:.3g}",
+        ),
+    ]
+    for wrong, message in diagnoses:
+        if _same_turn(result, wrong):
+            return Feedback(exercise, False, [message])
     if np.allclose(np.abs(result), np.abs(expected), atol=1e-9):
         return Feedback(
             exercise,

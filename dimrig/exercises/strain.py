@@ -134,13 +134,13 @@ def _commands():
     return cases
 
 
-def _cosines(inverse, desired, correction, parts=slice(0, 3)):
-    """Each gripper's cosine between (its `parts` of) inverse @ desired and inverse @ correction."""
+def _cosines(inverse, desired, correction, parts=slice(0, 3), normalised=True):
+    """Each gripper's cosine between (its `parts` of) inverse @ desired and inverse @ correction
+    (their dot product alone, without `normalised`)."""
     task = (inverse @ desired).reshape(-1, 6)[:, parts]
     fix = (inverse @ correction).reshape(-1, 6)[:, parts]
-    return np.einsum("gi,gi->g", task, fix) / (
-        np.linalg.norm(task, axis=1) * np.linalg.norm(fix, axis=1)
-    )
+    dot = np.einsum("gi,gi->g", task, fix)
+    return dot / (np.linalg.norm(task, axis=1) * np.linalg.norm(fix, axis=1)) if normalised else dot
 
 
 @checked("09.5", "opposition", OPPOSITION_POINTS)
@@ -171,8 +171,6 @@ def _one_opposition(exercise, function, J, desired, correction):
     )
     if done is not None:
         return done
-    task = (inverse @ desired).reshape(-1, 6)[:, :3]
-    fix = (inverse @ correction).reshape(-1, 6)[:, :3]
     diagnoses = [
         (
             _cosines(J.T, desired, correction),
@@ -183,7 +181,7 @@ def _one_opposition(exercise, function, J, desired, correction):
             "compare the translations only, the first three of each gripper's six",
         ),
         (
-            np.einsum("gi,gi->g", task, fix),
+            _cosines(inverse, desired, correction, normalised=False),
             "divide the dot product by both lengths: a cosine lies between -1 and 1",
         ),
         (
